@@ -1,0 +1,9 @@
+# The host app `choreo` (DESIGN.md §6).
+add_executable(choreo_app choreo/main.cc choreo/new_plugin.cc choreo/new_plugin.h
+  choreo/commands.cc choreo/commands.h)
+set_target_properties(choreo_app PROPERTIES OUTPUT_NAME choreo)
+target_link_libraries(choreo_app PRIVATE choreo::core choreo_conformance choreo_flags
+  pybind11::embed)
+# the app finds the Python package next to it: <build>/python or <prefix>/lib/choreo/python
+add_dependencies(choreo_app choreo_python)
+install(TARGETS choreo_app RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,0 +1,472 @@
+// Subcommands: run, check, view, plugins, conformance, --version.
+#include "commands.h"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include <pybind11/embed.h>
+
+#include "choreo/core/param_validation.h"
+#include "choreo/core/plugin_registry.h"
+#include "choreo/core/scene_runtime.h"
+#include "choreo/core/world.h"
+#include "choreo/sdk/version.h"
+#include "conformance.h"
+
+namespace py = pybind11;
+
+namespace choreo::app {
+
+namespace {
+
+constexpr int kUsageError = 2;
+constexpr int kSceneError = 1;
+
+const char* kUsage = R"(usage: choreo COMMAND [ARGS]
+
+  run SCENE.py [--until T] [--record F] [--every N] [--summary F] [--quiet]
+                                 run a scene script headless
+  check SCENE.py                 validate a scene (create its objects) without stepping
+  view SCENE.py                  interactive viewer (needs the render_gl plugin)
+  plugins [--describe ID] [--json] [--verbose]
+                                 list factories and their parameter schemas
+  conformance PLUGIN.so [--filter S]
+                                 run the conformance kit on a plugin file
+  new-plugin NAME --kind KIND [--dir D]
+                                 scaffold an out-of-tree plugin (KIND: simulator, controller,
+                                 integrator, environment, motion_filter, renderer)
+  --version                      ABI version, SDK version, build configuration
+
+environment: CHOREO_PLUGIN_PATH (':'-separated plugin folders or files, searched first),
+             CHOREO_LOG=debug|info (log every plugin candidate)
+)";
+
+std::string ExeDirectory() {
+  char buf[4096];
+  ssize_t n = readlink("/proc/self/exe", buf, sizeof(buf) - 1);
+  if (n <= 0) return ".";
+  std::string p(buf, static_cast<size_t>(n));
+  return p.substr(0, p.rfind('/'));
+}
+
+bool Exists(const std::string& p) { return access(p.c_str(), F_OK) == 0; }
+
+// the folder holding the `choreo` Python package: the build tree's or the install tree's
+std::string PythonDirectory() {
+  const std::string exe = ExeDirectory();
+  for (const std::string& d : {exe + "/../python", exe + "/../lib/choreo/python"}) {
+    if (Exists(d + "/choreo/__init__.py")) return d;
+  }
+  return exe + "/../python";
+}
+
+bool ParseDouble(const std::string& s, double& out) {
+  char* end = nullptr;
+  out = std::strtod(s.c_str(), &end);
+  return end && *end == '\0' && !s.empty() && std::isfinite(out);
+}
+
+std::string JsonString(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    switch (c) {
+      case '"': out += "\\\""; break;
+      case '\\': out += "\\\\"; break;
+      case '\n': out += "\\n"; break;
+      case '\t': out += "\\t"; break;
+      default:
+        if (static_cast<unsigned char>(c) < 0x20) {
+          char buf[8];
+          std::snprintf(buf, sizeof(buf), "\\u%04x", c);
+          out += buf;
+        } else {
+          out += c;
+        }
+    }
+  }
+  return out + "\"";
+}
+
+std::string JsonNumber(double x) {
+  if (!std::isfinite(x)) return "null";
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%.17g", x);
+  return buf;
+}
+
+// a JSON summary of every world the scene made: time, steps, hash, each simulator's centre of mass
+std::string Summary(double wall_seconds) {
+  std::ostringstream s;
+  s << "{\n  \"wall_seconds\": " << JsonNumber(wall_seconds) << ",\n  \"worlds\": [";
+  const auto& worlds = core::SceneRuntime::Get().worlds;
+  for (size_t w = 0; w < worlds.size(); ++w) {
+    core::World& world = *worlds[w];
+    s << (w ? "," : "") << "\n    {\"time\": " << JsonNumber(world.time())
+      << ", \"steps\": " << world.step_count() << ", \"dt\": " << JsonNumber(world.settings().dt);
+    if (world.prepared()) {
+      char hash[32];
+      std::snprintf(hash, sizeof(hash), "%016llx", static_cast<unsigned long long>(world.StateHash()));
+      s << ", \"state_hash\": \"" << hash << "\"";
+    }
+    s << ", \"objects\": [";
+    auto objects = world.Objects();
+    for (size_t i = 0; i < objects.size(); ++i) {
+      s << (i ? "," : "") << "\n      {\"name\": " << JsonString(objects[i].name)
+        << ", \"type\": " << JsonString(objects[i].type_id);
+      if (world.prepared() && objects[i].kind == CHOREO_KIND_SIMULATOR) {
+        auto com = world.ReadProbe(static_cast<uint32_t>(i), "center_of_mass");
+        if (com.ok()) {
+          s << ", \"center_of_mass\": [" << JsonNumber(com.value().data[0]) << ", "
+            << JsonNumber(com.value().data[1]) << ", " << JsonNumber(com.value().data[2]) << "]";
+        }
+      }
+      s << "}";
+    }
+    s << "]}";
+  }
+  s << "\n  ]\n}\n";
+  return s.str();
+}
+
+// runs the script in the embedded interpreter; returns false (after printing) on an exception
+bool ExecScript(const std::string& path, const Args& script_args) {
+  try {
+    py::module_ sys = py::module_::import("sys");
+    py::list argv;
+    argv.append(path);
+    for (const std::string& a : script_args) argv.append(a);
+    sys.attr("argv") = argv;
+    sys.attr("path").attr("insert")(0, PythonDirectory());
+    std::string dir = path.find('/') == std::string::npos ? "." : path.substr(0, path.rfind('/'));
+    sys.attr("path").attr("insert")(1, dir);
+    py::dict globals;
+    globals["__name__"] = "__main__";
+    globals["__file__"] = path;
+    globals["__builtins__"] = py::module_::import("builtins");
+    py::module_ builtins = py::module_::import("builtins");
+    std::ifstream in(path);
+    std::stringstream text;
+    text << in.rdbuf();
+    py::object code = builtins.attr("compile")(text.str(), path, "exec");
+    builtins.attr("exec")(code, globals);
+    return true;
+  } catch (py::error_already_set& e) {
+    std::string type = py::str(e.type().attr("__name__"));
+    if (type == "SceneError") {
+      std::cerr << "error: " << py::str(e.value()).cast<std::string>() << "\n";
+    } else if (type == "SystemExit") {
+      py::object code = e.value().attr("code");
+      if (code.is_none() || (py::isinstance<py::int_>(code) && code.cast<int>() == 0)) return true;
+      std::cerr << "error: the scene called sys.exit(" << py::str(code).cast<std::string>() << ")\n";
+    } else {
+      // the full traceback: file and line of the failing scene statement (syntax errors too)
+      py::module_ tb = py::module_::import("traceback");
+      py::list lines = tb.attr("format_exception")(e.type(), e.value(), e.trace());
+      std::string text;
+      for (py::handle l : lines) text += py::str(l).cast<std::string>();
+      std::cerr << "error in scene '" << path << "':\n" << text;
+    }
+    return false;
+  }
+}
+
+}  // namespace
+
+int Usage(const std::string& problem) {
+  if (!problem.empty()) std::cerr << "choreo: " << problem << "\n\n";
+  std::cerr << kUsage;
+  return kUsageError;
+}
+
+int VersionCommand() {
+  std::cout << "choreo " << sdk::SdkVersion() << "\n"
+            << "ABI version " << CHOREO_ABI_VERSION << ", build tag 0x" << std::hex
+            << sdk::SdkBuildTag() << std::dec << "\n"
+            << "build: " << sdk::BuildConfiguration() << "\n";
+  return 0;
+}
+
+int RunCommand(const Args& args, bool check_only) {
+  core::SceneRunOptions options;
+  options.check_only = check_only;
+  std::string scene, summary_path;
+  Args script_args;
+  for (size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    auto value = [&](const char* flag) -> const std::string* {
+      if (i + 1 >= args.size()) return nullptr;
+      (void)flag;
+      return &args[++i];
+    };
+    if (a == "--until") {
+      const std::string* v = value("--until");
+      double t = 0;
+      if (!v || !ParseDouble(*v, t) || t < 0) {
+        return Usage("--until needs a non-negative time in seconds" + (v ? ", got '" + *v + "'" : std::string()));
+      }
+      options.until = t;
+    } else if (a == "--record") {
+      const std::string* v = value("--record");
+      if (!v) return Usage("--record needs a file path");
+      options.record = *v;
+    } else if (a == "--every") {
+      const std::string* v = value("--every");
+      double n = 0;
+      if (!v || !ParseDouble(*v, n) || n < 1 || n != std::floor(n)) {
+        return Usage("--every needs a whole number of steps ≥ 1");
+      }
+      options.record_every = static_cast<int64_t>(n);
+    } else if (a == "--summary") {
+      const std::string* v = value("--summary");
+      if (!v) return Usage("--summary needs a file path");
+      summary_path = *v;
+    } else if (a == "--quiet") {
+      options.progress = false;
+    } else if (a == "--render" || a == "--size" || a == "--fps") {
+      std::cerr << "choreo: " << a
+                << " needs the render_embree renderer plugin, which this build does not have yet; "
+                   "record with --record and plot with choreo.load()\n";
+      return kUsageError;
+    } else if (a == "--") {
+      script_args.assign(args.begin() + static_cast<long>(i) + 1, args.end());
+      break;
+    } else if (scene.empty() && a.rfind("--", 0) != 0) {
+      scene = a;
+    } else {
+      return Usage("unknown option '" + a + "' for " + (check_only ? "check" : "run"));
+    }
+  }
+  if (scene.empty()) return Usage(std::string(check_only ? "check" : "run") + " needs a scene script");
+  if (!Exists(scene)) {
+    std::cerr << "error: scene '" << scene << "' does not exist\n";
+    return kSceneError;
+  }
+  core::SceneRuntime& runtime = core::SceneRuntime::Get();
+  runtime.options = options;
+  const auto start = std::chrono::steady_clock::now();
+  bool ok;
+  {
+    py::scoped_interpreter interpreter;
+    ok = ExecScript(scene, script_args);
+    if (ok && runtime.stepped.empty() && !runtime.worlds.empty()) {
+      core::World& first = *runtime.worlds.front();
+      sdk::Status status = sdk::Status::Ok();
+      if (check_only) {
+        status = first.Prepare();
+      } else if (options.until) {
+        if (options.record) status = first.Record(*options.record, options.record_every);
+        if (status.ok()) status = first.RunUntil(*options.until, options.progress ? core::TerminalProgress() : nullptr);
+      } else {
+        std::cerr << "choreo: the scene built a world but never ran it; pass --until T to run it\n";
+      }
+      if (!status.ok()) {
+        std::cerr << "error: " << status.message() << "\n";
+        ok = false;
+      }
+    }
+    if (check_only && ok) {
+      for (const auto& w : runtime.worlds) {
+        sdk::Status status = w->Prepare();
+        if (!status.ok()) {
+          std::cerr << "error: " << status.message() << "\n";
+          ok = false;
+        }
+      }
+      if (ok) std::cout << "scene '" << scene << "' is valid (" << runtime.worlds.size() << " world(s))\n";
+    }
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (!summary_path.empty()) {
+      std::ofstream out(summary_path);
+      if (!out) {
+        std::cerr << "error: cannot write summary '" << summary_path << "'\n";
+        ok = false;
+      } else {
+        out << Summary(wall);
+      }
+    }
+    // recordings are closed (and worlds destroyed) while the plugins are still loaded
+    runtime.stepped.clear();
+    runtime.worlds.clear();
+  }
+  return ok ? 0 : kSceneError;
+}
+
+int ViewCommand(const Args& args) {
+  (void)args;
+  std::cerr << "choreo view: the interactive viewer (render_gl plugin) is not part of this build "
+               "yet; use `choreo run SCENE.py --record out.chrec` and choreo.load() to inspect a run\n";
+  return kUsageError;
+}
+
+namespace {
+
+const char* KindName(ChoreoKind k) {
+  static const char* names[] = {"simulator", "integrator", "controller", "environment",
+                                "motion_filter", "renderer"};
+  return names[k];
+}
+
+std::string DefaultText(const ChoreoParamSpec& s) {
+  if (s.flags & CHOREO_PARAM_REQUIRED) return "(required)";
+  auto d = core::DefaultValue(s);
+  return d.ok() ? sdk::FormatValue(d.value()) : "(invalid default: " + d.status().message() + ")";
+}
+
+std::string JsonValue(const sdk::Value& v) {
+  struct V {
+    std::string operator()(std::monostate) const { return "null"; }
+    std::string operator()(bool b) const { return b ? "true" : "false"; }
+    std::string operator()(int64_t i) const { return std::to_string(i); }
+    std::string operator()(double d) const { return JsonNumber(d); }
+    std::string operator()(const std::string& s) const { return JsonString(s); }
+    std::string operator()(const glm::dvec2& x) const { return "[" + JsonNumber(x.x) + ", " + JsonNumber(x.y) + "]"; }
+    std::string operator()(const glm::dvec3& x) const {
+      return "[" + JsonNumber(x.x) + ", " + JsonNumber(x.y) + ", " + JsonNumber(x.z) + "]";
+    }
+    std::string operator()(const std::vector<double>& x) const {
+      std::string s = "[";
+      for (size_t i = 0; i < x.size(); ++i) s += (i ? ", " : "") + JsonNumber(x[i]);
+      return s + "]";
+    }
+    std::string operator()(const std::vector<glm::dvec3>& x) const {
+      std::string s = "[";
+      for (size_t i = 0; i < x.size(); ++i) s += (i ? ", " : "") + (*this)(x[i]);
+      return s + "]";
+    }
+    std::string operator()(const sdk::ObjectRef& r) const { return r.name.empty() ? "null" : JsonString(r.name); }
+  };
+  return std::visit(V{}, v);
+}
+
+void DescribeJson(const core::FactoryInfo& f, std::ostream& out) {
+  const ChoreoFactory& fac = *f.factory;
+  out << "{\"id\": " << JsonString(f.id) << ", \"kind\": \"" << KindName(fac.kind)
+      << "\", \"plugin\": " << JsonString(f.plugin) << ", \"version\": " << JsonString(f.plugin_version)
+      << ", \"file\": " << JsonString(f.file) << ", \"summary\": " << JsonString(fac.summary ? fac.summary : "")
+      << ", \"params\": [";
+  for (uint32_t i = 0; i < fac.param_count; ++i) {
+    const ChoreoParamSpec& s = fac.params[i];
+    out << (i ? ", " : "") << "{\"name\": " << JsonString(s.name) << ", \"type\": \""
+        << sdk::ParamTypeName(s.type) << "\", \"unit\": " << JsonString(s.unit ? s.unit : "")
+        << ", \"doc\": " << JsonString(s.doc ? s.doc : "")
+        << ", \"live\": " << ((s.flags & CHOREO_PARAM_LIVE) ? "true" : "false")
+        << ", \"required\": " << ((s.flags & CHOREO_PARAM_REQUIRED) ? "true" : "false");
+    if (s.type != CHOREO_PARAM_BOOL && s.type != CHOREO_PARAM_STRING && s.type != CHOREO_PARAM_ENUM &&
+        s.type != CHOREO_PARAM_PATH && s.type != CHOREO_PARAM_OBJECT) {
+      out << ", \"min\": " << JsonNumber(s.min) << ", \"max\": " << JsonNumber(s.max);
+    }
+    if (s.choices && *s.choices) out << ", \"choices\": " << JsonString(s.choices);
+    auto d = core::DefaultValue(s);
+    out << ", \"default\": " << (d.ok() ? JsonValue(d.value()) : "null") << "}";
+  }
+  out << "]";
+  if (fac.example_params) out << ", \"example\": " << JsonString(fac.example_params);
+  if (fac.example_objects) out << ", \"example_objects\": " << JsonString(fac.example_objects);
+  out << "}";
+}
+
+void DescribeText(const core::FactoryInfo& f, std::ostream& out) {
+  const ChoreoFactory& fac = *f.factory;
+  out << f.id << "  (" << KindName(fac.kind) << ", plugin " << f.plugin << " " << f.plugin_version << ")\n"
+      << "  " << (fac.summary ? fac.summary : "") << "\n  file: " << f.file << "\n";
+  if (fac.param_count == 0) out << "  no parameters\n";
+  for (uint32_t i = 0; i < fac.param_count; ++i) {
+    const ChoreoParamSpec& s = fac.params[i];
+    out << "  " << s.name << " : " << sdk::ParamTypeName(s.type);
+    if (s.unit && *s.unit && std::string(s.unit) != "1") out << " [" << s.unit << "]";
+    out << " = " << DefaultText(s);
+    if (s.type == CHOREO_PARAM_REAL || s.type == CHOREO_PARAM_INT || s.type == CHOREO_PARAM_VEC3 ||
+        s.type == CHOREO_PARAM_VEC2 || s.type == CHOREO_PARAM_REAL_LIST || s.type == CHOREO_PARAM_VEC3_LIST) {
+      if (std::fabs(s.min) < 1e300 || std::fabs(s.max) < 1e300) {
+        out << "  range [" << sdk::FormatValue(s.min) << ", " << sdk::FormatValue(s.max) << "]";
+      }
+    }
+    if (s.type == CHOREO_PARAM_ENUM) out << "  one of " << s.choices;
+    if (s.type == CHOREO_PARAM_OBJECT && s.choices && *s.choices) out << "  (a " << s.choices << ")";
+    if (s.flags & CHOREO_PARAM_LIVE) out << "  LIVE";
+    out << "\n      " << s.doc << "\n";
+  }
+  if (fac.example_params) {
+    out << "  example: " << fac.example_params;
+    if (fac.example_objects) out << "   with " << fac.example_objects;
+    out << "\n";
+  }
+}
+
+}  // namespace
+
+int PluginsCommand(const Args& args) {
+  bool json = false, verbose = false;
+  std::string describe;
+  for (size_t i = 0; i < args.size(); ++i) {
+    if (args[i] == "--json") json = true;
+    else if (args[i] == "--verbose" || args[i] == "-v") verbose = true;
+    else if (args[i] == "--describe" && i + 1 < args.size()) describe = args[++i];
+    else return Usage("unknown option '" + args[i] + "' for plugins");
+  }
+  core::PluginRegistry& reg = core::PluginRegistry::Global();
+  if (!describe.empty()) {
+    auto f = reg.Find(describe);
+    if (!f.ok()) {
+      std::cerr << "error: " << f.status().message() << "\n";
+      return kSceneError;
+    }
+    if (json) {
+      DescribeJson(*f.value(), std::cout);
+      std::cout << "\n";
+    } else {
+      DescribeText(*f.value(), std::cout);
+    }
+    return 0;
+  }
+  auto factories = reg.Factories();
+  if (json) {
+    std::cout << "[";
+    for (size_t i = 0; i < factories.size(); ++i) {
+      std::cout << (i ? ",\n " : "");
+      DescribeJson(*factories[i], std::cout);
+    }
+    std::cout << "]\n";
+    return 0;
+  }
+  for (const auto* f : factories) {
+    std::printf("%-40s %-12s %s\n", f->id.c_str(), KindName(f->factory->kind),
+                f->factory->summary ? f->factory->summary : "");
+  }
+  int rejected = 0;
+  for (const auto& r : reg.load_log()) {
+    if (!r.loaded) ++rejected;
+    if (verbose || !r.loaded) {
+      std::fprintf(verbose ? stdout : stderr, "%s %s: %s\n", r.loaded ? "loaded  " : "rejected", r.file.c_str(),
+                   r.detail.c_str());
+    }
+  }
+  std::printf("%zu factories from %zu files%s\n", factories.size(), reg.load_log().size(),
+              rejected ? (", " + std::to_string(rejected) + " rejected").c_str() : "");
+  return 0;
+}
+
+int ConformanceCommand(const Args& args) {
+  conformance::Options options;
+  for (size_t i = 0; i < args.size(); ++i) {
+    if (args[i] == "--filter" && i + 1 < args.size()) options.filter = args[++i];
+    else if (args[i] == "--verbose") options.verbose = true;
+    else if (options.plugin_path.empty() && args[i].rfind("--", 0) != 0) options.plugin_path = args[i];
+    else return Usage("unknown option '" + args[i] + "' for conformance");
+  }
+  if (options.plugin_path.empty()) return Usage("conformance needs a plugin file");
+  if (!Exists(options.plugin_path)) {
+    std::cerr << "error: plugin file '" << options.plugin_path << "' does not exist\n";
+    return kSceneError;
+  }
+  std::cout << "conformance: " << options.plugin_path << "\n";
+  return conformance::Run(options, std::cout);
+}
+
+}  // namespace choreo::app

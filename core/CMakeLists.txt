@@ -1,0 +1,37 @@
+# libchoreo_core.so: the kernel. Seen by apps/ only; never includes plugins/.
+add_library(choreo_core SHARED
+  src/geometry_service.cc src/geometry_service.h
+  src/log.cc
+  src/param_validation.cc
+  src/plugin_registry.cc
+  src/recorder.cc src/recorder.h
+  src/scene_runtime.cc
+  src/thread_pool.cc src/thread_pool.h
+  src/world.cc
+  include/choreo/core/log.h include/choreo/core/param_validation.h
+  include/choreo/core/plugin_registry.h include/choreo/core/scene_runtime.h
+  include/choreo/core/world.h)
+add_library(choreo::core ALIAS choreo_core)
+target_include_directories(choreo_core PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(choreo_core PUBLIC choreo::sdk PRIVATE choreo_flags ${CMAKE_DL_LIBS} Threads::Threads)
+set_target_properties(choreo_core PROPERTIES CXX_VISIBILITY_PRESET default)
+install(TARGETS choreo_core LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+
+# the conformance kit behind `choreo conformance`
+add_library(choreo_conformance STATIC
+  conformance/conformance.cc conformance/conformance.h conformance/reference_systems.cc
+  conformance/reference_systems.h)
+target_include_directories(choreo_conformance PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/conformance)
+target_link_libraries(choreo_conformance PUBLIC choreo::core PRIVATE choreo_flags)
+
+# the Python bindings: one extension module, imported by /usr/bin/python3 and by the host app
+pybind11_add_module(choreo_python MODULE python/bindings.cc)
+target_link_libraries(choreo_python PRIVATE choreo::core choreo_flags)
+set_target_properties(choreo_python PROPERTIES OUTPUT_NAME _choreo
+  LIBRARY_OUTPUT_DIRECTORY ${CHOREO_PYTHON_OUTPUT_DIR}/choreo
+  INSTALL_RPATH "$ORIGIN/../..")
+configure_file(python/choreo/__init__.py ${CHOREO_PYTHON_OUTPUT_DIR}/choreo/__init__.py COPYONLY)
+install(TARGETS choreo_python LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/choreo/python/choreo)
+install(FILES python/choreo/__init__.py DESTINATION ${CMAKE_INSTALL_LIBDIR}/choreo/python/choreo)

@@ -1,0 +1,324 @@
+// The Python bindings (_choreo): a thin layer over choreo::core::World. The user-facing API
+// (choreo.World, handles, object proxies) is written in Python on top of it, in choreo/__init__.py.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <stdexcept>
+
+#include "choreo/core/param_validation.h"
+#include "choreo/core/plugin_registry.h"
+#include "choreo/core/scene_runtime.h"
+#include "choreo/core/world.h"
+#include "choreo/sdk/version.h"
+
+namespace py = pybind11;
+using choreo::core::World;
+
+namespace {
+
+// raised to Python as choreo.SceneError with the full diagnostic text
+struct SceneError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+void Check(const choreo::sdk::Status& s) {
+  if (!s.ok()) throw SceneError(s.message());
+}
+
+template <class T>
+T Take(choreo::sdk::Result<T> r) {
+  if (!r.ok()) throw SceneError(r.status().message());
+  return std::move(r).value();
+}
+
+bool IsNumber(const py::handle& h) {
+  return py::isinstance<py::float_>(h) || (py::isinstance<py::int_>(h) && !py::isinstance<py::bool_>(h)) ||
+         py::isinstance(h, py::module_::import("numbers").attr("Real"));
+}
+
+// a Python value as a raw scene value (validated later against the schema)
+choreo::sdk::Value ToValue(const py::handle& h, const std::string& key) {
+  using choreo::sdk::Value;
+  if (h.is_none()) return Value{};
+  if (py::isinstance<py::bool_>(h)) return Value{h.cast<bool>()};
+  if (py::isinstance<py::int_>(h)) return Value{h.cast<int64_t>()};
+  if (py::isinstance<py::float_>(h)) return Value{h.cast<double>()};
+  if (py::isinstance<py::str>(h)) return Value{h.cast<std::string>()};
+  if (py::hasattr(h, "_choreo_ref")) {
+    auto ref = h.attr("_choreo_ref").cast<std::tuple<uint32_t, uint32_t, std::string>>();
+    return Value{choreo::sdk::ObjectRef{std::get<0>(ref), std::get<1>(ref), std::get<2>(ref)}};
+  }
+  if (py::hasattr(h, "__fspath__")) return Value{py::str(h.attr("__fspath__")()).cast<std::string>()};
+  if (py::isinstance<py::sequence>(h) || py::hasattr(h, "tolist")) {
+    py::object seq = py::hasattr(h, "tolist") ? h.attr("tolist")() : py::reinterpret_borrow<py::object>(h);
+    if (IsNumber(seq)) return ToValue(seq, key);  // a numpy scalar
+    std::vector<double> reals;
+    std::vector<glm::dvec3> vecs;
+    bool nested = false;
+    for (py::handle item : seq) {
+      if (IsNumber(item)) {
+        reals.push_back(item.cast<double>());
+      } else if (py::isinstance<py::sequence>(item)) {
+        nested = true;
+        auto v = item.cast<std::vector<double>>();
+        if (v.size() != 3) {
+          throw SceneError("parameter '" + key + "': each element of a vector list must have 3 "
+                           "components, got " + std::to_string(v.size()));
+        }
+        vecs.emplace_back(v[0], v[1], v[2]);
+      } else {
+        throw SceneError("parameter '" + key + "': list element " + py::repr(item).cast<std::string>() +
+                         " is not a number or a 3-vector");
+      }
+    }
+    if (nested && !reals.empty()) {
+      throw SceneError("parameter '" + key + "': a list mixes numbers and vectors");
+    }
+    if (nested) return Value{vecs};
+    return Value{reals};
+  }
+  throw SceneError("parameter '" + key + "': value " + py::repr(h).cast<std::string>() + " of type " +
+                   py::str(h.get_type().attr("__name__")).cast<std::string>() +
+                   " is not a number, string, sequence or object handle");
+}
+
+std::map<std::string, choreo::sdk::Value> ToValues(const py::dict& d) {
+  std::map<std::string, choreo::sdk::Value> out;
+  for (auto [k, v] : d) {
+    std::string key = py::str(k);
+    out[key] = ToValue(v, key);
+  }
+  return out;
+}
+
+py::object FromValue(const choreo::sdk::Value& v) {
+  struct Visitor {
+    py::object operator()(std::monostate) const { return py::none(); }
+    py::object operator()(bool b) const { return py::bool_(b); }
+    py::object operator()(int64_t i) const { return py::int_(i); }
+    py::object operator()(double d) const { return py::float_(d); }
+    py::object operator()(const std::string& s) const { return py::str(s); }
+    py::object operator()(const glm::dvec2& x) const { return py::make_tuple(x.x, x.y); }
+    py::object operator()(const glm::dvec3& x) const { return py::make_tuple(x.x, x.y, x.z); }
+    py::object operator()(const std::vector<double>& x) const { return py::cast(x); }
+    py::object operator()(const std::vector<glm::dvec3>& x) const {
+      py::list l;
+      for (const auto& e : x) l.append(py::make_tuple(e.x, e.y, e.z));
+      return l;
+    }
+    py::object operator()(const choreo::sdk::ObjectRef& r) const {
+      return r.name.empty() ? py::object(py::none()) : py::object(py::str(r.name));
+    }
+  };
+  return std::visit(Visitor{}, v);
+}
+
+py::array ToArray(const std::vector<double>& data, const std::vector<int64_t>& shape) {
+  std::vector<py::ssize_t> dims(shape.begin(), shape.end());
+  py::array_t<double> a(dims);
+  std::copy(data.begin(), data.end(), a.mutable_data());
+  return a;
+}
+
+const char* KindName(ChoreoKind k) {
+  static const char* names[] = {"simulator", "integrator", "controller", "environment",
+                                "motion_filter", "renderer"};
+  return names[k];
+}
+
+py::dict SpecToDict(const ChoreoParamSpec& s) {
+  py::dict d;
+  d["name"] = s.name;
+  d["type"] = choreo::sdk::ParamTypeName(s.type);
+  d["unit"] = s.unit ? s.unit : "";
+  d["doc"] = s.doc ? s.doc : "";
+  d["live"] = (s.flags & CHOREO_PARAM_LIVE) != 0;
+  d["required"] = (s.flags & CHOREO_PARAM_REQUIRED) != 0;
+  const bool numeric = s.type == CHOREO_PARAM_REAL || s.type == CHOREO_PARAM_INT ||
+                       s.type == CHOREO_PARAM_VEC2 || s.type == CHOREO_PARAM_VEC3 ||
+                       s.type == CHOREO_PARAM_REAL_LIST || s.type == CHOREO_PARAM_VEC3_LIST;
+  if (numeric) {
+    d["min"] = s.min;
+    d["max"] = s.max;
+  }
+  if (s.type == CHOREO_PARAM_ENUM) {
+    py::list choices;
+    std::string all = s.choices ? s.choices : "";
+    size_t at = 0;
+    while (at <= all.size()) {
+      size_t bar = all.find('|', at);
+      if (bar == std::string::npos) bar = all.size();
+      choices.append(all.substr(at, bar - at));
+      at = bar + 1;
+    }
+    d["choices"] = choices;
+  }
+  if (s.type == CHOREO_PARAM_OBJECT) d["object_kind"] = s.choices ? s.choices : "";
+  auto def = choreo::core::DefaultValue(s);
+  d["default"] = def.ok() ? FromValue(def.value()) : py::object(py::none());
+  return d;
+}
+
+class PyWorld {
+ public:
+  PyWorld(double dt, std::vector<double> gravity, int threads, uint64_t seed, bool ground,
+          std::string file, int line) {
+    if (gravity.size() != 3) throw SceneError("World: gravity must have 3 components");
+    choreo::core::WorldSettings s;
+    s.dt = dt;
+    s.gravity = {gravity[0], gravity[1], gravity[2]};
+    s.threads = threads;
+    s.seed = seed;
+    s.ground = ground;
+    s.where = {std::move(file), line};
+    world_ = std::shared_ptr<World>(Take(World::Create(std::move(s))).release());
+    choreo::core::SceneRuntime::Get().worlds.push_back(world_);
+  }
+  World& w() { return *world_; }
+  std::shared_ptr<World> world_;
+};
+
+}  // namespace
+
+PYBIND11_MODULE(_choreo, m) {
+  m.doc() = "Choreo's kernel bindings; use the `choreo` package.";
+  py::register_exception<SceneError>(m, "SceneError");
+
+  py::class_<PyWorld>(m, "_World")
+      .def(py::init<double, std::vector<double>, int, uint64_t, bool, std::string, int>())
+      .def("add",
+           [](PyWorld& self, const std::string& type, const std::string& name, py::dict params,
+              const std::string& file, int line, const std::string& integ, py::dict iparams) {
+             auto h = Take(self.w().Add(type, name, ToValues(params), {file, line}, integ,
+                                        ToValues(iparams)));
+             return py::make_tuple(h.index, h.generation);
+           })
+      .def("use_integrator",
+           [](PyWorld& self, const std::string& type, py::dict params, const std::string& file,
+              int line) { Check(self.w().UseIntegrator(type, ToValues(params), {file, line})); })
+      .def("prepare", [](PyWorld& self) { Check(self.w().Prepare()); })
+      .def("prepared", [](PyWorld& self) { return self.w().prepared(); })
+      .def("step",
+           [](PyWorld& self, int64_t n) {
+             py::gil_scoped_release release;
+             Check(self.w().Step(n));
+           })
+      .def("run",
+           [](PyWorld& self, double until, bool progress) {
+             choreo::core::SceneRuntime::Get().stepped.push_back(&self.w());
+             choreo::core::ProgressFn fn = progress ? choreo::core::TerminalProgress() : nullptr;
+             py::gil_scoped_release release;
+             Check(self.w().RunUntil(until, fn));
+           })
+      .def("mark_stepped",
+           [](PyWorld& self) { choreo::core::SceneRuntime::Get().stepped.push_back(&self.w()); })
+      .def("time", [](PyWorld& self) { return self.w().time(); })
+      .def("step_count", [](PyWorld& self) { return self.w().step_count(); })
+      .def("dt", [](PyWorld& self) { return self.w().settings().dt; })
+      .def("find", [](PyWorld& self, const std::string& name) { return Take(self.w().Find(name)); })
+      .def("resolve",
+           [](PyWorld& self, uint32_t index, uint32_t gen) {
+             return Take(self.w().Resolve({index, gen}));
+           })
+      .def("objects",
+           [](PyWorld& self) {
+             py::list out;
+             for (const auto& o : self.w().Objects()) {
+               py::dict d;
+               d["name"] = o.name;
+               d["type"] = o.type_id;
+               d["kind"] = self.w().prepared() ? KindName(o.kind) : "";
+               out.append(d);
+             }
+             return out;
+           })
+      .def("schema",
+           [](PyWorld& self, uint32_t i) {
+             py::list out;
+             for (const auto& s : Take(self.w().Schema(i))) out.append(SpecToDict(s));
+             return out;
+           })
+      .def("probe_names", [](PyWorld& self, uint32_t i) { return self.w().ProbeNames(i); })
+      .def("action_names", [](PyWorld& self, uint32_t i) { return self.w().ActionNames(i); })
+      .def("read_probe",
+           [](PyWorld& self, uint32_t i, const std::string& name) {
+             auto v = Take(self.w().ReadProbe(i, name));
+             if (v.shape.empty()) return py::object(py::float_(v.data.at(0)));
+             return py::object(ToArray(v.data, v.shape));
+           })
+      .def("apply_action",
+           [](PyWorld& self, uint32_t i, const std::string& name, std::vector<double> args) {
+             Check(self.w().ApplyAction(i, name, args));
+           })
+      .def("get_param",
+           [](PyWorld& self, uint32_t i, const std::string& name) {
+             return FromValue(Take(self.w().GetParam(i, name)));
+           })
+      .def("set_param",
+           [](PyWorld& self, uint32_t i, const std::string& name, py::object value) {
+             Check(self.w().SetParam(i, name, ToValue(value, name)));
+           })
+      .def("snapshot", [](PyWorld& self) { return py::bytes(self.w().Snapshot()); })
+      .def("restore",
+           [](PyWorld& self, py::bytes b) { Check(self.w().Restore(std::string(b))); })
+      .def("state_hash", [](PyWorld& self) { return self.w().StateHash(); })
+      .def("record", [](PyWorld& self, const std::string& path,
+                        int64_t every) { Check(self.w().Record(path, every)); })
+      .def("stop_recording", [](PyWorld& self) { self.w().StopRecording(); })
+      .def("draw_count", [](PyWorld& self) {
+        choreo::sdk::DrawList list;
+        self.w().BuildDrawList(list);
+        return list.primitives.size();
+      });
+
+  m.def("load", [](const std::string& path) {
+    auto rec = Take(choreo::core::LoadRecording(path));
+    py::dict out;
+    out["time"] = ToArray(rec.time, {static_cast<int64_t>(rec.time.size())});
+    for (const auto& [name, fields] : rec.objects) {
+      py::dict obj;
+      for (const auto& [field, f] : fields) {
+        std::vector<int64_t> shape = {static_cast<int64_t>(rec.time.size())};
+        shape.insert(shape.end(), f.shape.begin(), f.shape.end());
+        obj[py::str(field)] = ToArray(f.data, shape);
+      }
+      out[py::str(name)] = obj;
+    }
+    return out;
+  });
+
+  m.def("plugins", [] {
+    py::list out;
+    for (const auto* f : choreo::core::PluginRegistry::Global().Factories()) {
+      py::dict d;
+      d["id"] = f->id;
+      d["kind"] = KindName(f->factory->kind);
+      d["plugin"] = f->plugin;
+      d["version"] = f->plugin_version;
+      d["file"] = f->file;
+      d["summary"] = f->factory->summary ? f->factory->summary : "";
+      py::list params;
+      for (uint32_t i = 0; i < f->factory->param_count; ++i) params.append(SpecToDict(f->factory->params[i]));
+      d["params"] = params;
+      d["example"] = f->factory->example_params ? f->factory->example_params : "";
+      d["example_objects"] = f->factory->example_objects ? f->factory->example_objects : "";
+      out.append(d);
+    }
+    return out;
+  });
+
+  m.def("run_options", [] {
+    const auto& o = choreo::core::SceneRuntime::Get().options;
+    py::dict d;
+    d["until"] = o.until ? py::object(py::float_(*o.until)) : py::object(py::none());
+    d["record"] = o.record ? py::object(py::str(*o.record)) : py::object(py::none());
+    d["record_every"] = o.record_every;
+    d["check_only"] = o.check_only;
+    d["progress"] = o.progress;
+    return d;
+  });
+
+  m.attr("ABI_VERSION") = CHOREO_ABI_VERSION;
+  m.attr("__version__") = choreo::sdk::SdkVersion();
+}

@@ -1,0 +1,1050 @@
+// The world: scene building, validation, state layout, the fixed-step loop, snapshots, recording.
+#include "choreo/core/world.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <mutex>
+#include <set>
+#include <sstream>
+
+#include "choreo/core/log.h"
+#include "choreo/core/param_validation.h"
+#include "choreo/sdk/controller.h"
+#include "choreo/sdk/environment.h"
+#include "choreo/sdk/integrator.h"
+#include "choreo/sdk/simulator.h"
+#include "geometry_service.h"
+#include "recorder.h"
+#include "thread_pool.h"
+
+namespace choreo::core {
+
+namespace {
+
+constexpr char kSnapshotMagic[8] = {'C', 'H', 'S', 'N', 'A', 'P', '0', '1'};
+constexpr const char* kGroundId = "choreo.environments.ground";
+// a state value beyond this is treated as an explosion, as a NaN would be
+constexpr double kExplosionBound = 1e12;
+
+const char* KindName(ChoreoKind kind) {
+  switch (kind) {
+    case CHOREO_KIND_SIMULATOR: return "simulator";
+    case CHOREO_KIND_INTEGRATOR: return "integrator";
+    case CHOREO_KIND_CONTROLLER: return "controller";
+    case CHOREO_KIND_ENVIRONMENT: return "environment";
+    case CHOREO_KIND_MOTION_FILTER: return "motion_filter";
+    case CHOREO_KIND_RENDERER: return "renderer";
+  }
+  return "object";
+}
+
+bool ValidObjectName(const std::string& name) {
+  if (name.empty()) return false;
+  for (char c : name) {
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.'))
+      return false;
+  }
+  return true;
+}
+
+// a created plugin object with the factory that must destroy it
+struct Owned {
+  sdk::Object* object = nullptr;
+  const ChoreoFactory* factory = nullptr;
+  void Reset() {
+    if (object) factory->destroy(object);
+    object = nullptr;
+  }
+};
+
+}  // namespace
+
+std::string SourceLocation::Prefix() const {
+  if (file.empty()) return "";
+  return file + ":" + std::to_string(line) + ": ";
+}
+
+// ---- per-object bookkeeping ----
+
+class ObjectHost final : public sdk::Host {
+ public:
+  ObjectHost(World::Impl* world, GeometryServiceImpl* geometry, uint32_t index)
+      : world_(world), index_(index), geometry_(geometry, index) {}
+  void Log(sdk::LogLevel level, std::string_view message) override;
+  sdk::GeometryService& Geometry() override;
+  uint64_t Seed() const override;
+  const std::string& Name() const override;
+  sdk::Object* Lookup(const sdk::ObjectRef& ref) override;
+  glm::dvec3 Gravity() const override;
+  double TimeStep() const override;
+
+ private:
+  World::Impl* world_;
+  uint32_t index_;
+  OwnedGeometry geometry_;
+};
+
+struct Entry {
+  // as added
+  std::string type_id;
+  std::string name;
+  std::map<std::string, sdk::Value> raw;
+  SourceLocation where;
+  std::string integrator_id;
+  std::map<std::string, sdk::Value> integrator_raw;
+  uint32_t generation = 0;
+  // after prepare
+  const FactoryInfo* info = nullptr;
+  sdk::Params params;
+  std::unique_ptr<ObjectHost> host;
+  Owned owned;
+  Owned integrator;
+  sdk::StateLayout layout;
+  size_t q_off = 0, v_off = 0, aux_off = 0, cmd_off = 0, ncmd = 0;
+  std::vector<sdk::CommandSlot> slots;
+  std::vector<size_t> slot_offsets;
+  std::vector<std::string> slot_writers;
+  sdk::Interface iface;
+
+  ChoreoKind kind() const { return info->factory->kind; }
+  sdk::Simulator* simulator() const { return static_cast<sdk::Simulator*>(owned.object); }
+  std::string Describe() const {
+    std::string s = "'" + name + "' (" + type_id;
+    if (info) s += ", plugin " + info->plugin_version;
+    return s + ")";
+  }
+};
+
+struct World::Impl : public sdk::PrepareContext, public sdk::WorldAccess {
+  WorldSettings settings;
+  PluginRegistry* registry = nullptr;
+  std::vector<Entry> entries;
+  bool prepared = false;
+  double time = 0.0;
+  int64_t step = 0;
+  std::string fault;  // set when a run stopped on bad state; the world refuses to step further
+  std::vector<double> q, v, aux, cmd;
+  GeometryServiceImpl geometry;
+  std::unique_ptr<ThreadPool> pool;
+  std::unique_ptr<RecordingWriter> recorder;
+  std::vector<double> record_buffer;
+  std::vector<std::string> warnings;
+  std::vector<uint32_t> simulators, controllers, environments;
+  uint32_t preparing = 0;  // index of the object inside Prepare (for BindCommand)
+  std::vector<std::string> step_errors;  // one per simulator, filled by worker threads
+  std::mutex log_mutex;
+
+  // ---- views ----
+  sdk::StateView View(const Entry& e) {
+    return {std::span<double>(q.data() + e.q_off, e.layout.nq),
+            std::span<double>(v.data() + e.v_off, e.layout.nv),
+            std::span<double>(aux.data() + e.aux_off, e.layout.naux)};
+  }
+  sdk::ConstStateView ConstView(const Entry& e) const {
+    return {std::span<const double>(q.data() + e.q_off, e.layout.nq),
+            std::span<const double>(v.data() + e.v_off, e.layout.nv),
+            std::span<const double>(aux.data() + e.aux_off, e.layout.naux)};
+  }
+  std::span<double> Commands(const Entry& e) {
+    return std::span<double>(cmd.data() + e.cmd_off, e.ncmd);
+  }
+
+  // ---- sdk::WorldAccess ----
+  sdk::ConstStateView StateOf(uint32_t index) const override {
+    CHOREO_ASSERT(index < entries.size(), "StateOf: index out of range");
+    return ConstView(entries[index]);
+  }
+  std::span<double> CommandsOf(uint32_t index) const override {
+    CHOREO_ASSERT(index < entries.size(), "CommandsOf: index out of range");
+    const Entry& e = entries[index];
+    return std::span<double>(const_cast<double*>(cmd.data()) + e.cmd_off, e.ncmd);
+  }
+
+  // ---- sdk::PrepareContext ----
+  sdk::Result<uint32_t> IndexOf(const sdk::ObjectRef& ref) override { return ResolveRef(ref); }
+  sdk::Result<sdk::Simulator*> SimulatorOf(const sdk::ObjectRef& ref) override {
+    auto i = ResolveRef(ref);
+    if (!i.ok()) return i.status();
+    const Entry& e = entries[i.value()];
+    if (!e.info || e.kind() != CHOREO_KIND_SIMULATOR) {
+      return sdk::Status::Error("object " + e.Describe() + " is a " +
+                                (e.info ? KindName(e.kind()) : "object") + ", not a simulator");
+    }
+    return e.simulator();
+  }
+  sdk::Result<sdk::CommandBinding> BindCommand(const sdk::ObjectRef& target,
+                                               std::string_view slot) override {
+    auto sim = SimulatorOf(target);
+    if (!sim.ok()) return sim.status();
+    uint32_t index = ResolveRef(target).value();
+    Entry& e = entries[index];
+    std::string names;
+    for (size_t s = 0; s < e.slots.size(); ++s) {
+      names += (s ? ", " : "") + e.slots[s].name;
+      if (e.slots[s].name != slot) continue;
+      const std::string& writer = entries[preparing].name;
+      if (!e.slots[s].additive && !e.slot_writers[s].empty() && e.slot_writers[s] != writer) {
+        return sdk::Status::Error("command slot '" + std::string(slot) + "' of " + e.Describe() +
+                                  " is already written by '" + e.slot_writers[s] +
+                                  "' and is not additive; give each controller its own target");
+      }
+      e.slot_writers[s] = writer;
+      return sdk::CommandBinding{index, static_cast<int32_t>(e.slot_offsets[s]), e.slots[s].size};
+    }
+    return sdk::Status::Error("simulator " + e.Describe() + " has no command slot '" +
+                              std::string(slot) + "'; its slots: " +
+                              (names.empty() ? "(none)" : names));
+  }
+
+  sdk::Result<uint32_t> ResolveRef(const sdk::ObjectRef& ref) const {
+    if (ref.index != sdk::ObjectRef::kUnresolved) {
+      if (ref.index < entries.size() && entries[ref.index].generation == ref.generation) {
+        return ref.index;
+      }
+      return sdk::Status::Error("stale object handle " + std::to_string(ref.index) + "/" +
+                                std::to_string(ref.generation) +
+                                (ref.name.empty() ? "" : " ('" + ref.name + "')"));
+    }
+    for (uint32_t i = 0; i < entries.size(); ++i) {
+      if (entries[i].name == ref.name) return i;
+    }
+    std::vector<std::string> names;
+    for (const Entry& e : entries) names.push_back(e.name);
+    std::string msg = "no object named '" + ref.name + "' in the scene";
+    std::string nearest = NearestName(ref.name, names);
+    if (!nearest.empty()) msg += "; did you mean '" + nearest + "'?";
+    return sdk::Status::Error(msg);
+  }
+
+  void Warn(const std::string& text) {
+    std::lock_guard<std::mutex> lock(log_mutex);
+    warnings.push_back(text);
+    Log(sdk::LogLevel::kWarning, text);
+  }
+
+  void DestroyAll() {
+    // reverse scene order: controllers that reference simulators go first
+    for (size_t i = entries.size(); i-- > 0;) {
+      entries[i].integrator.Reset();
+      entries[i].owned.Reset();
+      entries[i].host.reset();
+    }
+  }
+
+  sdk::Status Validate(std::vector<std::string>& report);
+  sdk::Status CreateObjects();
+  void Layout();
+  sdk::Status StepOnce();
+  sdk::Status CheckFinite(const Entry& e);
+  sdk::Status SampleRecording();
+  void CollectRecordedFields(std::vector<RecordedField>& out);
+};
+
+// ---- ObjectHost ----
+
+void ObjectHost::Log(sdk::LogLevel level, std::string_view message) {
+  std::string line = "'" + world_->entries[index_].name + "': " + std::string(message);
+  if (level >= sdk::LogLevel::kWarning) {
+    world_->Warn(line);
+  } else {
+    core::Log(level, line);
+  }
+}
+sdk::GeometryService& ObjectHost::Geometry() { return geometry_; }
+uint64_t ObjectHost::Seed() const {
+  const std::string& name = world_->entries[index_].name;
+  return Fnv1a(name.data(), name.size(), world_->settings.seed ^ 0xcbf29ce484222325ull);
+}
+const std::string& ObjectHost::Name() const { return world_->entries[index_].name; }
+sdk::Object* ObjectHost::Lookup(const sdk::ObjectRef& ref) {
+  auto i = world_->ResolveRef(ref);
+  return i.ok() ? world_->entries[i.value()].owned.object : nullptr;
+}
+glm::dvec3 ObjectHost::Gravity() const { return world_->settings.gravity; }
+double ObjectHost::TimeStep() const { return world_->settings.dt; }
+
+// ---- validation and creation ----
+
+sdk::Status World::Impl::Validate(std::vector<std::string>& report) {
+  std::set<std::string> names;
+  for (Entry& e : entries) {
+    std::vector<std::string> problems;
+    if (!ValidObjectName(e.name)) {
+      problems.push_back("object name '" + e.name +
+                         "' is not allowed: use letters, digits, '_', '-' and '.'");
+    }
+    if (!names.insert(e.name).second) {
+      problems.push_back("object name '" + e.name + "' is used twice; names must be unique");
+    }
+    auto found = registry->Find(e.type_id);
+    if (!found.ok()) {
+      problems.push_back(found.status().message());
+    } else {
+      e.info = found.value();
+      const ChoreoFactory& f = *e.info->factory;
+      if (f.kind == CHOREO_KIND_INTEGRATOR || f.kind == CHOREO_KIND_RENDERER ||
+          f.kind == CHOREO_KIND_MOTION_FILTER) {
+        problems.push_back("'" + e.type_id + "' is a " + KindName(f.kind) +
+                           ", which is not added to a world as an object" +
+                           (f.kind == CHOREO_KIND_INTEGRATOR ? "; use world.use_integrator() or "
+                                                               "add(..., integrator=...)"
+                                                             : ""));
+      }
+      e.params = ValidateParams(f.params, f.param_count, e.raw, problems);
+      // object references must name objects of the scene, of the expected kind
+      for (uint32_t p = 0; p < f.param_count; ++p) {
+        const ChoreoParamSpec& spec = f.params[p];
+        if (spec.type != CHOREO_PARAM_OBJECT || !e.params.Has(spec.name)) continue;
+        sdk::ObjectRef ref = e.params.Object(spec.name);
+        if (ref.name.empty() && ref.index == sdk::ObjectRef::kUnresolved) continue;  // optional
+        auto idx = ResolveRef(ref);
+        if (!idx.ok()) {
+          problems.push_back("parameter '" + std::string(spec.name) + "': " + idx.status().message());
+          continue;
+        }
+        ref.index = idx.value();
+        ref.generation = entries[idx.value()].generation;
+        ref.name = entries[idx.value()].name;
+        e.params.Set(spec.name, ref);
+        const Entry& target = entries[idx.value()];
+        auto tf = registry->Find(target.type_id);
+        if (spec.choices && *spec.choices && tf.ok() &&
+            std::string(KindName(tf.value()->factory->kind)) != spec.choices) {
+          problems.push_back("parameter '" + std::string(spec.name) + "' = '" + target.name +
+                             "' refers to a " + KindName(tf.value()->factory->kind) +
+                             ", expected a " + spec.choices);
+        }
+      }
+      if (f.kind == CHOREO_KIND_SIMULATOR) {
+        // the integrator of this simulator, validated like any object
+        const std::string id = e.integrator_id.empty() ? settings.integrator : e.integrator_id;
+        auto integ = registry->Find(id);
+        if (!integ.ok()) {
+          problems.push_back("integrator: " + integ.status().message());
+        } else if (integ.value()->factory->kind != CHOREO_KIND_INTEGRATOR) {
+          problems.push_back("integrator '" + id + "' is a " +
+                             KindName(integ.value()->factory->kind) + ", not an integrator");
+        } else {
+          const auto& raw = e.integrator_id.empty() ? settings.integrator_params : e.integrator_raw;
+          std::vector<std::string> ip;
+          (void)ValidateParams(integ.value()->factory->params, integ.value()->factory->param_count,
+                               raw, ip);
+          for (const std::string& m : ip) problems.push_back("integrator '" + id + "': " + m);
+        }
+      }
+    }
+    if (!problems.empty()) {
+      std::string block = e.where.Prefix() + "object " + e.Describe() + ":";
+      for (const std::string& p : problems) {
+        std::string indented = p;
+        for (size_t at = 0; (at = indented.find('\n', at)) != std::string::npos; at += 3) {
+          indented.insert(at + 1, "  ");
+        }
+        block += "\n  " + indented;
+      }
+      report.push_back(block);
+    }
+  }
+  if (report.empty()) return sdk::Status::Ok();
+  size_t count = 0;
+  for (const std::string& r : report) count += static_cast<size_t>(std::count(r.begin(), r.end(), '\n'));
+  std::string msg;
+  for (const std::string& r : report) msg += r + "\n";
+  msg += std::to_string(count) + (count == 1 ? " problem" : " problems") +
+         " in the scene; no object was created";
+  return sdk::Status::Error(msg);
+}
+
+sdk::Status World::Impl::CreateObjects() {
+  for (uint32_t i = 0; i < entries.size(); ++i) {
+    Entry& e = entries[i];
+    e.host = std::make_unique<ObjectHost>(this, &geometry, i);
+    ChoreoCreateArgs args{sizeof(ChoreoCreateArgs), &e.params, static_cast<sdk::Host*>(e.host.get()),
+                          e.name.c_str()};
+    ChoreoStatus status{};
+    void* made = e.info->factory->create(&args, &status);
+    if (!made || status.code != 0) {
+      if (made) e.info->factory->destroy(made);
+      return sdk::Status::Error(e.where.Prefix() + "object " + e.Describe() +
+                                ": create failed: " + status.message);
+    }
+    e.owned = {static_cast<sdk::Object*>(made), e.info->factory};
+    if (e.kind() == CHOREO_KIND_SIMULATOR && !e.simulator()->SelfIntegrating()) {
+      const std::string id = e.integrator_id.empty() ? settings.integrator : e.integrator_id;
+      const FactoryInfo* integ = registry->Find(id).value();
+      const auto& raw = e.integrator_id.empty() ? settings.integrator_params : e.integrator_raw;
+      std::vector<std::string> unused;
+      sdk::Params ip = ValidateParams(integ->factory->params, integ->factory->param_count, raw, unused);
+      ChoreoCreateArgs iargs{sizeof(ChoreoCreateArgs), &ip, static_cast<sdk::Host*>(e.host.get()),
+                             e.name.c_str()};
+      void* im = integ->factory->create(&iargs, &status);
+      if (!im || status.code != 0) {
+        return sdk::Status::Error(e.where.Prefix() + "integrator '" + id + "' for " +
+                                  e.Describe() + ": create failed: " + status.message);
+      }
+      e.integrator = {static_cast<sdk::Object*>(im), integ->factory};
+    }
+  }
+  return sdk::Status::Ok();
+}
+
+void World::Impl::Layout() {
+  size_t nq = 0, nv = 0, na = 0, nc = 0;
+  simulators.clear();
+  controllers.clear();
+  environments.clear();
+  for (uint32_t i = 0; i < entries.size(); ++i) {
+    Entry& e = entries[i];
+    e.layout = e.owned.object->Layout();
+    if (e.kind() != CHOREO_KIND_SIMULATOR) {
+      e.layout.nq = 0;
+      e.layout.nv = 0;
+    }
+    e.q_off = nq;
+    e.v_off = nv;
+    e.aux_off = na;
+    nq += e.layout.nq;
+    nv += e.layout.nv;
+    na += e.layout.naux;
+    e.cmd_off = nc;
+    e.ncmd = 0;
+    e.slots.clear();
+    e.slot_offsets.clear();
+    if (e.kind() == CHOREO_KIND_SIMULATOR) {
+      e.slots = e.simulator()->CommandSlots();
+      for (const sdk::CommandSlot& s : e.slots) {
+        e.slot_offsets.push_back(e.ncmd);
+        e.ncmd += static_cast<size_t>(s.size);
+      }
+      e.slot_writers.assign(e.slots.size(), "");
+      nc += e.ncmd;
+      simulators.push_back(i);
+    } else if (e.kind() == CHOREO_KIND_CONTROLLER) {
+      controllers.push_back(i);
+    } else if (e.kind() == CHOREO_KIND_ENVIRONMENT) {
+      environments.push_back(i);
+    }
+  }
+  q.assign(nq, 0.0);
+  v.assign(nv, 0.0);
+  aux.assign(na, 0.0);
+  cmd.assign(nc, 0.0);
+  for (Entry& e : entries) {
+    e.owned.object->InitState(View(e));
+    for (size_t s = 0; s < e.slots.size(); ++s) {
+      std::fill_n(cmd.begin() + static_cast<long>(e.cmd_off + e.slot_offsets[s]), e.slots[s].size,
+                  e.slots[s].initial);
+    }
+  }
+}
+
+// ---- World ----
+
+World::World() : impl_(std::make_unique<Impl>()) {}
+
+World::~World() {
+  impl_->recorder.reset();
+  impl_->DestroyAll();
+}
+
+sdk::Result<std::unique_ptr<World>> World::Create(WorldSettings settings,
+                                                  PluginRegistry* registry) {
+  const std::string where = settings.where.Prefix() + "World: ";
+  if (!(settings.dt > 0.0) || !std::isfinite(settings.dt) || settings.dt > 10.0) {
+    return sdk::Status::Error(where + "dt = " + sdk::FormatValue(settings.dt) +
+                              " s is not allowed: the time step must be in (0, 10] s");
+  }
+  for (int k = 0; k < 3; ++k) {
+    if (!std::isfinite(settings.gravity[k])) {
+      return sdk::Status::Error(where + "gravity = " + sdk::FormatValue(settings.gravity) +
+                                " must be finite");
+    }
+  }
+  if (settings.threads < 1 || settings.threads > 256) {
+    return sdk::Status::Error(where + "threads = " + std::to_string(settings.threads) +
+                              " is out of range [1, 256]");
+  }
+  std::unique_ptr<World> w(new World());
+  w->impl_->settings = std::move(settings);
+  w->impl_->registry = registry ? registry : &PluginRegistry::Global();
+  w->impl_->pool = std::make_unique<ThreadPool>(w->impl_->settings.threads);
+  if (w->impl_->settings.ground) {
+    // the default ground comes first, so it exists for every object's create
+    auto ground = w->Add(kGroundId, "ground", {}, w->impl_->settings.where);
+    if (!ground.ok()) return ground.status();
+  }
+  return w;
+}
+
+sdk::Result<ObjectHandle> World::Add(const std::string& type_id, const std::string& name,
+                                     std::map<std::string, sdk::Value> params,
+                                     SourceLocation where, const std::string& integrator,
+                                     std::map<std::string, sdk::Value> integrator_params) {
+  if (impl_->prepared) {
+    return sdk::Status::Error(where.Prefix() + "cannot add '" + type_id +
+                              "': the world has started; add every object before the first step");
+  }
+  Entry e;
+  e.type_id = type_id;
+  e.raw = std::move(params);
+  e.where = std::move(where);
+  e.integrator_id = integrator;
+  e.integrator_raw = std::move(integrator_params);
+  if (name.empty()) {
+    // "choreo.particles.spring_chain" → "spring_chain", then "spring_chain_2", ...
+    std::string base = type_id.substr(type_id.rfind('.') + 1);
+    std::string candidate = base;
+    for (int n = 2;; ++n) {
+      bool taken = false;
+      for (const Entry& other : impl_->entries) taken = taken || other.name == candidate;
+      if (!taken) break;
+      candidate = base + "_" + std::to_string(n);
+    }
+    e.name = candidate;
+  } else {
+    e.name = name;
+  }
+  impl_->entries.push_back(std::move(e));
+  return ObjectHandle{static_cast<uint32_t>(impl_->entries.size() - 1), 0};
+}
+
+sdk::Status World::UseIntegrator(const std::string& type_id,
+                                 std::map<std::string, sdk::Value> params, SourceLocation where) {
+  if (impl_->prepared) {
+    return sdk::Status::Error(where.Prefix() + "cannot change the integrator after the world started");
+  }
+  impl_->settings.integrator = type_id;
+  impl_->settings.integrator_params = std::move(params);
+  return sdk::Status::Ok();
+}
+
+bool World::prepared() const { return impl_->prepared; }
+
+sdk::Status World::Prepare() {
+  Impl& w = *impl_;
+  if (w.prepared) return sdk::Status::Ok();
+  std::vector<std::string> report;
+  sdk::Status ok = w.Validate(report);
+  if (!ok.ok()) {
+    if (w.settings.ground && !w.registry->Find(kGroundId).ok()) {
+      return sdk::Status::Error(ok.message() +
+                                "\nhint: the default ground plugin was not found; load it or "
+                                "create the world with ground=None");
+    }
+    return ok;
+  }
+  ok = w.CreateObjects();
+  if (ok.ok()) {
+    w.Layout();
+    for (uint32_t i = 0; i < w.entries.size() && ok.ok(); ++i) {
+      Entry& e = w.entries[i];
+      w.preparing = i;
+      try {
+        sdk::Status s = e.owned.object->Prepare(w);
+        if (!s.ok()) ok = sdk::Status::Error(e.where.Prefix() + "object " + e.Describe() + ": " + s.message());
+      } catch (const std::exception& ex) {
+        ok = sdk::Status::Error(e.where.Prefix() + "object " + e.Describe() +
+                                ": Prepare threw: " + ex.what());
+      }
+    }
+  }
+  if (ok.ok()) {
+    // the common interface first, then what the object adds
+    for (Entry& e : w.entries) {
+      e.iface = {};
+      if (e.kind() == CHOREO_KIND_SIMULATOR) {
+        sdk::Simulator* sim = e.simulator();
+        e.iface.probes.push_back({"q", "Generalized coordinates (nq).",
+                                  [](sdk::ConstStateView s, sdk::ProbeValue& out) {
+                                    out.data.assign(s.q.begin(), s.q.end());
+                                    out.shape = {static_cast<int64_t>(s.q.size())};
+                                  },
+                                  true});
+        e.iface.probes.push_back({"qdot", "Generalized velocities (nv).",
+                                  [](sdk::ConstStateView s, sdk::ProbeValue& out) {
+                                    out.data.assign(s.v.begin(), s.v.end());
+                                    out.shape = {static_cast<int64_t>(s.v.size())};
+                                  },
+                                  true});
+        e.iface.probes.push_back({"positions", "The points the body consists of (N×3, m).",
+                                  [sim](sdk::ConstStateView s, sdk::ProbeValue& out) {
+                                    std::vector<glm::dvec3> pts;
+                                    sim->Positions(s, pts);
+                                    out.data.resize(pts.size() * 3);
+                                    for (size_t k = 0; k < pts.size(); ++k) {
+                                      for (int c = 0; c < 3; ++c) out.data[3 * k + c] = pts[k][c];
+                                    }
+                                    out.shape = {static_cast<int64_t>(pts.size()), 3};
+                                  },
+                                  true});
+        e.iface.probes.push_back({"center_of_mass", "Mass-weighted mean position (3, m).",
+                                  [sim](sdk::ConstStateView s, sdk::ProbeValue& out) {
+                                    glm::dvec3 c = sim->CenterOfMass(s);
+                                    out.data = {c.x, c.y, c.z};
+                                    out.shape = {3};
+                                  },
+                                  true});
+        e.iface.actions.push_back({"set_q", "Sets all nq coordinates.",
+                                   [](sdk::StateView s, std::span<const double> a) {
+                                     if (a.size() != s.q.size()) {
+                                       return sdk::Status::Error(
+                                           "set_q expects " + std::to_string(s.q.size()) +
+                                           " values, got " + std::to_string(a.size()));
+                                     }
+                                     std::copy(a.begin(), a.end(), s.q.begin());
+                                     return sdk::Status::Ok();
+                                   }});
+        e.iface.actions.push_back({"set_qdot", "Sets all nv velocities.",
+                                   [](sdk::StateView s, std::span<const double> a) {
+                                     if (a.size() != s.v.size()) {
+                                       return sdk::Status::Error(
+                                           "set_qdot expects " + std::to_string(s.v.size()) +
+                                           " values, got " + std::to_string(a.size()));
+                                     }
+                                     std::copy(a.begin(), a.end(), s.v.begin());
+                                     return sdk::Status::Ok();
+                                   }});
+      }
+      e.owned.object->DescribeInterface(e.iface);
+    }
+  }
+  if (!ok.ok()) {
+    w.DestroyAll();
+    return ok;
+  }
+  w.step_errors.assign(w.entries.size(), "");
+  w.prepared = true;
+  return sdk::Status::Ok();
+}
+
+sdk::Status World::Impl::CheckFinite(const Entry& e) {
+  auto scan = [&](std::span<const double> values, const char* what) -> sdk::Status {
+    for (size_t k = 0; k < values.size(); ++k) {
+      if (!std::isfinite(values[k]) || std::fabs(values[k]) > kExplosionBound) {
+        std::ostringstream m;
+        m.precision(17);
+        m << "simulator " << e.Describe() << " produced " << (std::isfinite(values[k]) ? "an exploding" : "a non-finite")
+          << " value at step " << step << " (t = " << time << " s): " << what << "[" << k
+          << "] = " << values[k] << "; the run stopped and everything recorded up to step "
+          << step << " is kept\nhint: reduce dt (now " << settings.dt
+          << " s) or check the simulator's parameters";
+        return sdk::Status::Error(m.str());
+      }
+    }
+    return sdk::Status::Ok();
+  };
+  sdk::ConstStateView s = ConstView(e);
+  sdk::Status ok = scan(s.q, "q");
+  if (ok.ok()) ok = scan(s.v, "qdot");
+  if (ok.ok()) ok = scan(s.aux, "aux");
+  return ok;
+}
+
+sdk::Status World::Impl::StepOnce() {
+  sdk::StepContext base;
+  base.time = time;
+  base.dt = settings.dt;
+  base.step = step;
+  base.gravity = settings.gravity;
+  base.world = this;
+  // 1. environments apply pending edits
+  for (uint32_t i : environments) {
+    Entry& e = entries[i];
+    sdk::StepContext ctx = base;
+    ctx.host = e.host.get();
+    try {
+      static_cast<sdk::Environment*>(e.owned.object)->ApplyEdits(ctx, View(e));
+    } catch (const std::exception& ex) {
+      return sdk::Status::Error("environment " + e.Describe() + ": ApplyEdits threw at step " +
+                                std::to_string(step) + ": " + ex.what());
+    }
+  }
+  // 2. controllers compute commands; additive slots start from zero each step
+  for (uint32_t i : simulators) {
+    Entry& e = entries[i];
+    for (size_t s = 0; s < e.slots.size(); ++s) {
+      if (e.slots[s].additive) {
+        std::fill_n(cmd.begin() + static_cast<long>(e.cmd_off + e.slot_offsets[s]), e.slots[s].size, 0.0);
+      }
+    }
+  }
+  for (uint32_t i : controllers) {
+    Entry& e = entries[i];
+    sdk::StepContext ctx = base;
+    ctx.host = e.host.get();
+    try {
+      static_cast<sdk::Controller*>(e.owned.object)->Compute(ctx, View(e));
+    } catch (const std::exception& ex) {
+      return sdk::Status::Error("controller " + e.Describe() + ": Compute threw at step " +
+                                std::to_string(step) + ": " + ex.what());
+    }
+  }
+  // 3. simulators advance, independently, then project
+  pool->ParallelFor(simulators.size(), [&](size_t k) {
+    Entry& e = entries[simulators[k]];
+    sdk::StepContext ctx = base;
+    ctx.host = e.host.get();
+    sdk::Simulator* sim = e.simulator();
+    try {
+      sdk::StateView state = View(e);
+      std::span<const double> commands = Commands(e);
+      if (sim->SelfIntegrating()) {
+        sim->Step(ctx, state, commands);
+      } else {
+        // the state before the step, for Project; the aux block is small, q and v are copied
+        thread_local std::vector<double> before;
+        before.assign(state.q.begin(), state.q.end());
+        before.insert(before.end(), state.v.begin(), state.v.end());
+        sdk::Status ok = static_cast<sdk::Integrator*>(e.integrator.object)
+                             ->Advance(ctx, *sim, state, commands, settings.dt);
+        if (!ok.ok()) {
+          step_errors[simulators[k]] = "simulator " + e.Describe() + ": integrator: " + ok.message();
+          return;
+        }
+        sdk::ConstStateView prior(std::span<const double>(before.data(), state.q.size()),
+                                  std::span<const double>(before.data() + state.q.size(), state.v.size()),
+                                  state.aux);
+        sim->Project(ctx, prior, state);
+      }
+    } catch (const std::exception& ex) {
+      step_errors[simulators[k]] = "simulator " + e.Describe() + " threw at step " +
+                                   std::to_string(step) + ": " + ex.what();
+    }
+  });
+  for (uint32_t i : simulators) {
+    if (!step_errors[i].empty()) return sdk::Status::Error(step_errors[i]);
+  }
+  // 4. the guard: the first non-finite or exploding value stops the run
+  for (uint32_t i : simulators) {
+    sdk::Status ok = CheckFinite(entries[i]);
+    if (!ok.ok()) return ok;
+  }
+  time += settings.dt;
+  ++step;
+  // 5. the recorder samples at its rate
+  if (recorder && step % recorder->every() == 0) return SampleRecording();
+  return sdk::Status::Ok();
+}
+
+void World::Impl::CollectRecordedFields(std::vector<RecordedField>& out) {
+  for (Entry& e : entries) {
+    for (const sdk::Probe& p : e.iface.probes) {
+      if (!p.recorded) continue;
+      sdk::ProbeValue value;
+      p.read(ConstView(e), value);
+      out.push_back({e.name, p.name, value.shape});
+    }
+  }
+}
+
+sdk::Status World::Impl::SampleRecording() {
+  record_buffer.clear();
+  sdk::ProbeValue value;
+  for (Entry& e : entries) {
+    for (const sdk::Probe& p : e.iface.probes) {
+      if (!p.recorded) continue;
+      p.read(ConstView(e), value);
+      record_buffer.insert(record_buffer.end(), value.data.begin(), value.data.end());
+    }
+  }
+  return recorder->Append(time, record_buffer);
+}
+
+sdk::Status World::Step(int64_t n) {
+  sdk::Status ok = Prepare();
+  if (!ok.ok()) return ok;
+  if (!impl_->fault.empty()) return sdk::Status::Error(impl_->fault);
+  for (int64_t k = 0; k < n; ++k) {
+    ok = impl_->StepOnce();
+    if (!ok.ok()) {
+      impl_->fault = ok.message();
+      return ok;
+    }
+  }
+  return sdk::Status::Ok();
+}
+
+sdk::Status World::RunUntil(double until, const ProgressFn& progress) {
+  sdk::Status ok = Prepare();
+  if (!ok.ok()) return ok;
+  if (!std::isfinite(until)) {
+    return sdk::Status::Error("run(until=" + sdk::FormatValue(until) + "): until must be finite");
+  }
+  using Clock = std::chrono::steady_clock;
+  const auto start = Clock::now();
+  auto last_report = start;
+  Progress p;
+  p.start_time = impl_->time;
+  p.until = until;
+  const double dt = impl_->settings.dt;
+  // the number of steps is fixed up front so the end time does not depend on rounding drift
+  const int64_t total = std::max<int64_t>(0, static_cast<int64_t>(std::llround((until - impl_->time) / dt)));
+  for (int64_t k = 0; k < total; ++k) {
+    ok = Step(1);
+    if (!ok.ok()) break;
+    if (progress && (k & 63) == 0) {
+      auto now = Clock::now();
+      if (now - last_report > std::chrono::milliseconds(250)) {
+        last_report = now;
+        p.time = impl_->time;
+        p.steps = k + 1;
+        p.wall_seconds = std::chrono::duration<double>(now - start).count();
+        progress(p);
+      }
+    }
+  }
+  if (progress) {
+    p.time = impl_->time;
+    p.steps = total;
+    p.wall_seconds = std::chrono::duration<double>(Clock::now() - start).count();
+    p.finished = true;
+    progress(p);
+  }
+  return ok;
+}
+
+double World::time() const { return impl_->time; }
+int64_t World::step_count() const { return impl_->step; }
+const WorldSettings& World::settings() const { return impl_->settings; }
+
+std::vector<ObjectInfo> World::Objects() const {
+  std::vector<ObjectInfo> out;
+  for (const Entry& e : impl_->entries) {
+    ObjectInfo info{e.name, e.type_id, CHOREO_KIND_SIMULATOR, e.where, ""};
+    if (e.info) {
+      info.kind = e.kind();
+      info.plugin_version = e.info->plugin_version;
+    }
+    out.push_back(std::move(info));
+  }
+  return out;
+}
+
+sdk::Result<uint32_t> World::Find(const std::string& name) const {
+  return impl_->ResolveRef(sdk::ObjectRef{.name = name});
+}
+
+sdk::Result<uint32_t> World::Resolve(ObjectHandle handle) const {
+  return impl_->ResolveRef(sdk::ObjectRef{handle.index, handle.generation, ""});
+}
+
+ObjectHandle World::HandleOf(uint32_t index) const {
+  return {index, impl_->entries.at(index).generation};
+}
+
+sdk::Object* World::ObjectAt(uint32_t index) const {
+  return index < impl_->entries.size() ? impl_->entries[index].owned.object : nullptr;
+}
+
+sdk::ConstStateView World::StateOf(uint32_t index) const { return impl_->StateOf(index); }
+std::span<const double> World::CommandsOf(uint32_t index) const { return impl_->CommandsOf(index); }
+
+std::vector<std::string> World::ProbeNames(uint32_t index) const {
+  std::vector<std::string> out;
+  for (const sdk::Probe& p : impl_->entries.at(index).iface.probes) out.push_back(p.name);
+  return out;
+}
+
+std::vector<std::string> World::ActionNames(uint32_t index) const {
+  std::vector<std::string> out;
+  for (const sdk::Action& a : impl_->entries.at(index).iface.actions) out.push_back(a.name);
+  return out;
+}
+
+sdk::Result<sdk::ProbeValue> World::ReadProbe(uint32_t index, const std::string& probe) {
+  sdk::Status ok = Prepare();
+  if (!ok.ok()) return ok;
+  Entry& e = impl_->entries.at(index);
+  for (const sdk::Probe& p : e.iface.probes) {
+    if (p.name != probe) continue;
+    sdk::ProbeValue out;
+    p.read(impl_->ConstView(e), out);
+    return out;
+  }
+  std::string msg = "object " + e.Describe() + " has no probe '" + probe + "'";
+  std::string nearest = NearestName(probe, ProbeNames(index));
+  if (!nearest.empty()) msg += "; did you mean '" + nearest + "'?";
+  return sdk::Status::Error(msg);
+}
+
+sdk::Status World::ApplyAction(uint32_t index, const std::string& action,
+                               std::span<const double> args) {
+  sdk::Status ok = Prepare();
+  if (!ok.ok()) return ok;
+  Entry& e = impl_->entries.at(index);
+  for (const sdk::Action& a : e.iface.actions) {
+    if (a.name != action) continue;
+    ok = a.apply(impl_->View(e), args);
+    if (!ok.ok()) return sdk::Status::Error("object " + e.Describe() + ": " + ok.message());
+    e.owned.object->OnRestore(impl_->ConstView(e));
+    return sdk::Status::Ok();
+  }
+  std::string msg = "object " + e.Describe() + " has no action '" + action + "'";
+  std::string nearest = NearestName(action, ActionNames(index));
+  if (!nearest.empty()) msg += "; did you mean '" + nearest + "'?";
+  return sdk::Status::Error(msg);
+}
+
+sdk::Result<std::vector<ChoreoParamSpec>> World::Schema(uint32_t index) const {
+  const Entry& e = impl_->entries.at(index);
+  const FactoryInfo* info = e.info;
+  if (!info) {
+    auto found = impl_->registry->Find(e.type_id);
+    if (!found.ok()) return found.status();
+    info = found.value();
+  }
+  return std::vector<ChoreoParamSpec>(info->factory->params,
+                                      info->factory->params + info->factory->param_count);
+}
+
+sdk::Result<sdk::Value> World::GetParam(uint32_t index, const std::string& name) const {
+  const Entry& e = impl_->entries.at(index);
+  auto schema = Schema(index);
+  if (!schema.ok()) return schema.status();
+  for (const ChoreoParamSpec& spec : schema.value()) {
+    if (spec.name != name) continue;
+    if (impl_->prepared) return e.params.Get(name);
+    auto it = e.raw.find(name);
+    if (it != e.raw.end()) return it->second;
+    return DefaultValue(spec);
+  }
+  std::vector<std::string> names;
+  for (const ChoreoParamSpec& spec : schema.value()) names.push_back(spec.name);
+  std::string msg = "object " + e.Describe() + " has no parameter '" + name + "'";
+  std::string nearest = NearestName(name, names);
+  if (!nearest.empty()) msg += "; did you mean '" + nearest + "'?";
+  return sdk::Status::Error(msg);
+}
+
+sdk::Status World::SetParam(uint32_t index, const std::string& name, const sdk::Value& value) {
+  Entry& e = impl_->entries.at(index);
+  auto current = GetParam(index, name);
+  if (!current.ok()) return current.status();
+  if (!impl_->prepared) {
+    e.raw[name] = value;
+    return sdk::Status::Ok();
+  }
+  const auto schema = Schema(index);
+  for (const ChoreoParamSpec& spec : schema.value()) {
+    if (spec.name != name) continue;
+    if (!(spec.flags & CHOREO_PARAM_LIVE)) {
+      return sdk::Status::Error("object " + e.Describe() + ": parameter '" + name +
+                                "' is not live; it can only be set before the world starts");
+    }
+    auto v = ValidateValue(spec, value);
+    if (!v.ok()) return sdk::Status::Error("object " + e.Describe() + ": " + v.status().message());
+    sdk::Status ok = e.owned.object->SetLiveParam(name, v.value());
+    if (!ok.ok()) return sdk::Status::Error("object " + e.Describe() + ": " + ok.message());
+    e.params.Set(name, v.value());
+    return sdk::Status::Ok();
+  }
+  return sdk::Status::Error("unreachable");
+}
+
+std::string World::Snapshot() const {
+  const Impl& w = *impl_;
+  std::string out(kSnapshotMagic, 8);
+  auto put = [&](const void* p, size_t n) { out.append(static_cast<const char*>(p), n); };
+  uint64_t layout = 0;
+  for (const Entry& e : w.entries) {
+    layout = Fnv1a(e.name.data(), e.name.size(), layout ^ 0x9e37);
+    layout = Fnv1a(e.type_id.data(), e.type_id.size(), layout);
+  }
+  const uint64_t sizes[4] = {w.q.size(), w.v.size(), w.aux.size(), w.cmd.size()};
+  put(&layout, 8);
+  put(sizes, sizeof(sizes));
+  put(&w.time, 8);
+  put(&w.step, 8);
+  put(w.q.data(), 8 * w.q.size());
+  put(w.v.data(), 8 * w.v.size());
+  put(w.aux.data(), 8 * w.aux.size());
+  put(w.cmd.data(), 8 * w.cmd.size());
+  return out;
+}
+
+sdk::Status World::Restore(const std::string& bytes) {
+  sdk::Status ok = Prepare();
+  if (!ok.ok()) return ok;
+  Impl& w = *impl_;
+  const std::string fresh = Snapshot();
+  const size_t header = 8 + 8 + 32 + 16;
+  if (bytes.size() < header || std::memcmp(bytes.data(), kSnapshotMagic, 8) != 0) {
+    return sdk::Status::Error("restore: these bytes are not a Choreo snapshot");
+  }
+  if (std::memcmp(bytes.data() + 8, fresh.data() + 8, 8 + 32) != 0 || bytes.size() != fresh.size()) {
+    return sdk::Status::Error(
+        "restore: the snapshot was taken from a different scene (objects, types or state sizes "
+        "differ)");
+  }
+  const char* p = bytes.data() + 48;
+  std::memcpy(&w.time, p, 8);
+  std::memcpy(&w.step, p + 8, 8);
+  p += 16;
+  auto get = [&](std::vector<double>& v) {
+    std::memcpy(v.data(), p, 8 * v.size());
+    p += 8 * v.size();
+  };
+  get(w.q);
+  get(w.v);
+  get(w.aux);
+  get(w.cmd);
+  w.fault.clear();
+  for (Entry& e : w.entries) e.owned.object->OnRestore(w.ConstView(e));
+  return sdk::Status::Ok();
+}
+
+uint64_t World::StateHash() const {
+  const Impl& w = *impl_;
+  uint64_t h = Fnv1a(&w.time, 8);
+  h = Fnv1a(&w.step, 8, h);
+  h = Fnv1a(w.q.data(), 8 * w.q.size(), h);
+  h = Fnv1a(w.v.data(), 8 * w.v.size(), h);
+  h = Fnv1a(w.aux.data(), 8 * w.aux.size(), h);
+  h = Fnv1a(w.cmd.data(), 8 * w.cmd.size(), h);
+  return h;
+}
+
+sdk::Status World::Record(const std::string& path, int64_t every) {
+  if (every < 1) {
+    return sdk::Status::Error("record('" + path + "', every=" + std::to_string(every) +
+                              "): every must be at least 1 step");
+  }
+  sdk::Status ok = Prepare();
+  if (!ok.ok()) return ok;
+  std::vector<RecordedField> fields;
+  impl_->CollectRecordedFields(fields);
+  auto writer = RecordingWriter::Open(path, impl_->settings.dt, every, std::move(fields));
+  if (!writer.ok()) return writer.status();
+  impl_->recorder = std::move(writer).value();
+  return impl_->SampleRecording();
+}
+
+void World::StopRecording() { impl_->recorder.reset(); }
+
+void World::BuildDrawList(sdk::DrawList& out) const {
+  for (const Entry& e : impl_->entries) {
+    if (e.owned.object) e.owned.object->Draw(impl_->ConstView(e), out);
+  }
+}
+
+const std::vector<std::string>& World::warnings() const { return impl_->warnings; }
+
+ProgressFn TerminalProgress() {
+  if (!isatty(STDERR_FILENO)) return {};
+  return [](const Progress& p) {
+    const double done = p.time - p.start_time;
+    const double total = p.until - p.start_time;
+    const double rate = p.wall_seconds > 0 ? p.steps / p.wall_seconds : 0.0;
+    const double eta = done > 0 ? p.wall_seconds * (total - done) / done : 0.0;
+    std::fprintf(stderr, "\r  t = %.3f / %.3f s   %.0f steps/s   ETA %.1f s   ", p.time, p.until,
+                 rate, p.finished ? 0.0 : eta);
+    if (p.finished) std::fprintf(stderr, "\n");
+    std::fflush(stderr);
+  };
+}
+
+}  // namespace choreo::core

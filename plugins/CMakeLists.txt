@@ -1,0 +1,4 @@
+# One folder per loadable plugin (DESIGN.md §7). Plugins see sdk/ only.
+add_subdirectory(integrators)
+add_subdirectory(particles)
+add_subdirectory(environments)

@@ -1,0 +1,2 @@
+choreo_add_plugin(environments
+  SOURCES plugin.cc ground.cc ground.h)

@@ -1,0 +1,41 @@
+# libchoreo_sdk.so: the only library a plugin links (STYLE.md §1).
+set(CHOREO_SDK_HEADERS
+  include/choreo/sdk/assert.h include/choreo/sdk/controller.h include/choreo/sdk/draw_list.h
+  include/choreo/sdk/environment.h include/choreo/sdk/export.h include/choreo/sdk/geometry.h
+  include/choreo/sdk/host.h include/choreo/sdk/integrator.h include/choreo/sdk/motion.h
+  include/choreo/sdk/motion_filter.h include/choreo/sdk/object.h include/choreo/sdk/params.h
+  include/choreo/sdk/plugin.h include/choreo/sdk/plugin_abi.h include/choreo/sdk/renderer.h
+  include/choreo/sdk/simulator.h include/choreo/sdk/state.h include/choreo/sdk/status.h
+  include/choreo/sdk/version.h)
+set(CHOREO_SDK_HEADERS ${CHOREO_SDK_HEADERS} PARENT_SCOPE)
+
+add_library(choreo_sdk SHARED src/sdk.cc ${CHOREO_SDK_HEADERS})
+add_library(choreo::sdk ALIAS choreo_sdk)
+set_target_properties(choreo_sdk PROPERTIES EXPORT_NAME sdk VERSION ${PROJECT_VERSION}
+  SOVERSION ${PROJECT_VERSION_MAJOR})
+target_include_directories(choreo_sdk PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(choreo_sdk PUBLIC glm::glm PRIVATE choreo_flags)
+target_compile_features(choreo_sdk PUBLIC cxx_std_20)
+# ABI-relevant definitions are PUBLIC: they feed CHOREO_BUILD_TAG of host and plugins alike
+if(CHOREO_ENABLE_ASSERTS)
+  target_compile_definitions(choreo_sdk PUBLIC CHOREO_ENABLE_ASSERTS=1)
+endif()
+target_compile_definitions(choreo_sdk PRIVATE
+  CHOREO_SDK_VERSION="${PROJECT_VERSION}"
+  CHOREO_BUILD_CONFIGURATION="$<CONFIG>, asserts $<IF:$<BOOL:${CHOREO_ENABLE_ASSERTS}>,on,off>, sanitizers $<IF:$<BOOL:${CHOREO_SANITIZE}>,on,off>, ${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}")
+
+# ---- the installed package: find_package(Choreo) + choreo_add_plugin() ----
+include(CMakePackageConfigHelpers)
+install(TARGETS choreo_sdk EXPORT ChoreoTargets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT ChoreoTargets NAMESPACE choreo:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/Choreo)
+configure_package_config_file(cmake/ChoreoConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/ChoreoConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/Choreo)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/ChoreoConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/ChoreoConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/ChoreoConfigVersion.cmake cmake/ChoreoPlugin.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/Choreo)

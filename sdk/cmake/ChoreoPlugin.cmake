@@ -1,0 +1,77 @@
+# choreo_add_plugin(): every plugin, in tree or out of tree, is built by this one function, so the
+# flags that make a plugin loadable (module library, hidden visibility, no "lib" prefix, the SDK
+# as the only Choreo dependency) are set in one place.
+#
+#   choreo_add_plugin(NAME
+#     SOURCES  plugin.cc thing.cc thing.h
+#     [DEPS     Eigen3::Eigen ...]           other libraries (never choreo::core)
+#     [REQUIRES CHOREO_WITH_CERES ...]       skipped with a message when an option is OFF
+#     [TESTS    tests/thing_test.cc ...])    gtest files, in-tree only
+#
+# Makes the MODULE target choreo_<NAME> (alias choreo::plugin::<NAME>), writing <NAME>.so into
+# CHOREO_PLUGIN_OUTPUT_DIR (default: <build>/plugins), and a ctest case conformance.<NAME> when the
+# choreo executable is known.
+include_guard(GLOBAL)
+
+function(choreo_add_plugin name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;REQUIRES;TESTS" ${ARGN})
+  foreach(option IN LISTS ARG_REQUIRES)
+    if(NOT ${option})
+      message(STATUS "choreo: plugin '${name}' skipped (${option} is OFF)")
+      return()
+    endif()
+  endforeach()
+  foreach(dep IN LISTS ARG_DEPS)
+    if(dep MATCHES "^choreo::core")
+      message(FATAL_ERROR "plugin '${name}' may link choreo::sdk only, not ${dep} (DESIGN.md §1)")
+    endif()
+  endforeach()
+  if(NOT CHOREO_PLUGIN_OUTPUT_DIR)
+    set(CHOREO_PLUGIN_OUTPUT_DIR ${CMAKE_BINARY_DIR}/plugins)
+  endif()
+
+  set(target choreo_${name})
+  add_library(${target} MODULE ${ARG_SOURCES})
+  add_library(choreo::plugin::${name} ALIAS ${target})
+  target_link_libraries(${target} PRIVATE choreo::sdk ${ARG_DEPS})
+  if(TARGET choreo_flags)
+    target_link_libraries(${target} PRIVATE choreo_flags)
+  endif()
+  target_compile_features(${target} PRIVATE cxx_std_20)
+  set_target_properties(${target} PROPERTIES
+    PREFIX ""
+    OUTPUT_NAME ${name}
+    CXX_VISIBILITY_PRESET hidden
+    VISIBILITY_INLINES_HIDDEN ON
+    LIBRARY_OUTPUT_DIRECTORY ${CHOREO_PLUGIN_OUTPUT_DIR})
+  if(CMAKE_PROJECT_NAME STREQUAL "Choreo")
+    install(TARGETS ${target} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/choreo/plugins)
+  endif()
+
+  # the conformance kit, one ctest case per plugin
+  set(choreo_exe "")
+  if(TARGET choreo_app)
+    set(choreo_exe $<TARGET_FILE:choreo_app>)
+  elseif(CHOREO_EXECUTABLE)
+    set(choreo_exe ${CHOREO_EXECUTABLE})
+  endif()
+  if(choreo_exe AND (NOT DEFINED CHOREO_BUILD_TESTS OR CHOREO_BUILD_TESTS))
+    add_test(NAME conformance.${name} COMMAND ${choreo_exe} conformance $<TARGET_FILE:${target}>)
+    set_tests_properties(conformance.${name} PROPERTIES LABELS conformance TIMEOUT 600)
+  endif()
+
+  # the plugin's own unit tests link its sources directly (not the module)
+  if(ARG_TESTS AND CHOREO_BUILD_TESTS AND TARGET GTest::gtest_main)
+    set(test_target ${target}_tests)
+    add_executable(${test_target} ${ARG_TESTS})
+    target_link_libraries(${test_target} PRIVATE choreo::sdk GTest::gtest_main ${ARG_DEPS}
+      $<$<TARGET_EXISTS:choreo_test_support>:choreo_test_support>)
+    if(TARGET choreo_flags)
+      target_link_libraries(${test_target} PRIVATE choreo_flags)
+    endif()
+    target_include_directories(${test_target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    include(GoogleTest)
+    gtest_discover_tests(${test_target} TEST_PREFIX "${name}." PROPERTIES LABELS unit
+      DISCOVERY_TIMEOUT 60)
+  endif()
+endfunction()

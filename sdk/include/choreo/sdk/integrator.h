@@ -1,0 +1,28 @@
+// sdk::Integrator: advances any simulator's (q, v) by dt; knows nothing of bodies.
+#pragma once
+
+#include <span>
+
+#include "choreo/sdk/simulator.h"
+
+namespace choreo::sdk {
+
+/// Advances one simulator. The world creates one integrator instance per simulator, so an
+/// instance may keep scratch buffers as members (sized on the first call, reused after).
+class CHOREO_SDK_API Integrator : public Object {
+ public:
+  ~Integrator() override;
+  /// Declared order of accuracy (1 for Euler, 2 for Verlet, 4 for RK4); the conformance kit
+  /// measures it on a harmonic oscillator.
+  virtual int Order() const = 0;
+  /// True when the method is symplectic (bounded energy error on Hamiltonian systems).
+  virtual bool Symplectic() const { return false; }
+
+  /// Advances `state` of `sim` by `dt` with the held `commands`. Called from worker threads.
+  /// Returns an error only for conditions the user must fix (a system too large to
+  /// finite-difference); numerical trouble shows up in the state and is caught by the world.
+  virtual Status Advance(const StepContext& ctx, Simulator& sim, StateView state,
+                         std::span<const double> commands, double dt) = 0;
+};
+
+}  // namespace choreo::sdk

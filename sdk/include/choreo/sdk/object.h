@@ -1,0 +1,100 @@
+// sdk::Object: what every plugin object, of any kind, can do.
+#pragma once
+
+#include <cstdint>
+#include <string_view>
+
+#include "choreo/sdk/draw_list.h"
+#include "choreo/sdk/export.h"
+#include "choreo/sdk/host.h"
+#include "choreo/sdk/params.h"
+#include "choreo/sdk/state.h"
+#include "choreo/sdk/status.h"
+
+namespace choreo::sdk {
+
+class Simulator;
+
+/// Identifies an optional ability interface for Object::As<T>(). Each ability type declares
+/// `static constexpr const char* kAbilityId = "choreo.ability.name";`.
+using AbilityId = const char*;
+
+/// Passed to Prepare: the scene as built, and the binding of command slots.
+class CHOREO_SDK_API PrepareContext {
+ public:
+  virtual ~PrepareContext();
+  /// Binds the command slot `slot` of the simulator `target` for writing by the preparing object.
+  /// Fails (naming target, slot and the other writer) when the slot is missing or already has a
+  /// writer and is not additive.
+  virtual Result<CommandBinding> BindCommand(const ObjectRef& target, std::string_view slot) = 0;
+  /// The simulator an OBJECT parameter refers to, or an error naming what it is instead.
+  virtual Result<Simulator*> SimulatorOf(const ObjectRef& ref) = 0;
+  /// World index of the referenced object (for StepContext::StateOf).
+  virtual Result<uint32_t> IndexOf(const ObjectRef& ref) = 0;
+};
+
+/// Read access to the whole world during a step, for controllers and environments.
+class CHOREO_SDK_API WorldAccess {
+ public:
+  virtual ~WorldAccess();
+  /// The state of the object at world index `index`; valid for the current call.
+  virtual ConstStateView StateOf(uint32_t index) const = 0;
+  /// The command array of the simulator at `index` (writable by its bound controllers only).
+  virtual std::span<double> CommandsOf(uint32_t index) const = 0;
+};
+
+/// What every per-step call receives. Arguments are bundled so the ABI can grow.
+struct StepContext {
+  double time = 0.0;                  ///< simulated time at the start of the step, s
+  double dt = 0.0;                    ///< the world step, s
+  int64_t step = 0;                   ///< index of the step being taken
+  glm::dvec3 gravity{0.0, 0.0, -9.81};  ///< m/s²
+  Host* host = nullptr;               ///< the called object's services
+  const WorldAccess* world = nullptr; ///< other objects' state (controllers, environments)
+};
+
+/// The base of every plugin object. Hooks are optional and defaulted.
+class CHOREO_SDK_API Object {
+ public:
+  virtual ~Object();
+
+  /// Reals this object keeps in the world state (saved with snapshots). Default: none.
+  virtual StateLayout Layout() const { return {}; }
+  /// Writes the initial state into world-owned storage (sized by Layout()). Default: zeros.
+  virtual void InitState(StateView state) const { (void)state; }
+  /// Called once after every object is created, in scene order. Bind command slots here. Return an
+  /// error to refuse the scene.
+  virtual Status Prepare(PrepareContext& scene) {
+    (void)scene;
+    return Status::Ok();
+  }
+  /// Called after World.restore (and after actions) so caches can be rebuilt from the state.
+  virtual void OnRestore(ConstStateView state) { (void)state; }
+  /// Adds object-specific probes and actions to `out`.
+  virtual void DescribeInterface(Interface& out) { (void)out; }
+  /// Applies a LIVE parameter between steps; the value is already validated against the schema.
+  virtual Status SetLiveParam(std::string_view name, const Value& value) {
+    (void)value;
+    return Status::Error("parameter '" + std::string(name) + "' cannot change while running");
+  }
+  /// Describes this object for renderers. Called between steps; must not change the object.
+  virtual void Draw(ConstStateView state, DrawList& out) const {
+    (void)state;
+    (void)out;
+  }
+
+  /// An optional ability (see AbilityId), or nullptr when absent.
+  template <class T>
+  T* As() {
+    return static_cast<T*>(FindAbility(T::kAbilityId));
+  }
+
+ protected:
+  /// Override to expose abilities: compare `id` (by string) and return the interface pointer.
+  virtual void* FindAbility(std::string_view id) {
+    (void)id;
+    return nullptr;
+  }
+};
+
+}  // namespace choreo::sdk
