@@ -167,7 +167,8 @@ bool ExecScript(const std::string& path, const Args& script_args) {
     } else {
       // the full traceback: file and line of the failing scene statement (syntax errors too)
       py::module_ tb = py::module_::import("traceback");
-      py::list lines = tb.attr("format_exception")(e.type(), e.value(), e.trace());
+      // the one-argument form takes the traceback from the exception (compile errors have none)
+      py::list lines = tb.attr("format_exception")(e.value());
       std::string text;
       for (py::handle l : lines) text += py::str(l).cast<std::string>();
       std::cerr << "error in scene '" << path << "':\n" << text;

@@ -723,8 +723,9 @@ sdk::Status World::Impl::StepOnce() {
     sdk::Status ok = CheckFinite(entries[i]);
     if (!ok.ok()) return ok;
   }
-  time += settings.dt;
+  // time is a multiple of dt, never a running sum, so it does not drift over long runs
   ++step;
+  time = static_cast<double>(step) * settings.dt;
   // 5. the recorder samples at its rate
   if (recorder && step % recorder->every() == 0) return SampleRecording();
   return sdk::Status::Ok();

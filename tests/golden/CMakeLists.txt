@@ -1,0 +1,1 @@
+# golden tests: scenes as regression cases (see run_golden.py)

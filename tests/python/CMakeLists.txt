@@ -1,0 +1,20 @@
+# The scene runtime and the host app, exercised the way a user runs them.
+set(env
+  "PYTHONPATH=${CHOREO_PYTHON_OUTPUT_DIR}"
+  "CHOREO_EXE=$<TARGET_FILE:choreo_app>"
+  "CHOREO_TEST_PLUGIN_DIR=${CHOREO_TEST_PLUGIN_DIR}"
+  "CHOREO_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+  "CHOREO_BUILD_DIR=${CMAKE_BINARY_DIR}"
+  "PYTHONDONTWRITEBYTECODE=1")
+foreach(suite scene_api cli bad_input)
+  add_test(NAME python.${suite}
+    COMMAND ${Python3_EXECUTABLE} -m unittest -v test_${suite}
+    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+  set_tests_properties(python.${suite} PROPERTIES LABELS unit ENVIRONMENT "${env}" TIMEOUT 300)
+endforeach()
+# out-of-tree plugins: install the SDK, scaffold a controller and a simulator, build, conform
+add_test(NAME python.out_of_tree
+  COMMAND ${Python3_EXECUTABLE} -m unittest -v test_out_of_tree
+  WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+set_tests_properties(python.out_of_tree PROPERTIES LABELS unit ENVIRONMENT "${env}" TIMEOUT 900
+  RUN_SERIAL TRUE)

@@ -1,0 +1,31 @@
+include(GoogleTest)
+
+# every public SDK header compiles alone (STYLE.md §4)
+set(header_tests "")
+foreach(header IN LISTS CHOREO_SDK_HEADERS)
+  string(REPLACE "include/" "" include_path ${header})
+  string(MAKE_C_IDENTIFIER ${include_path} stem)
+  set(file ${CMAKE_CURRENT_BINARY_DIR}/header_self/${stem}.cc)
+  file(WRITE ${file}.in "#include \"${include_path}\"\n#include \"${include_path}\"  // twice: guarded\n")
+  configure_file(${file}.in ${file} COPYONLY)
+  list(APPEND header_tests ${file})
+endforeach()
+add_library(choreo_header_self_test OBJECT ${header_tests})
+target_link_libraries(choreo_header_self_test PRIVATE choreo::sdk choreo_flags)
+
+add_executable(choreo_unit_tests
+  core/param_validation_test.cc
+  core/plugin_registry_test.cc
+  core/recorder_test.cc
+  core/world_test.cc
+  sdk/params_test.cc)
+target_link_libraries(choreo_unit_tests PRIVATE choreo::core choreo_conformance choreo_flags
+  GTest::gtest_main GTest::gmock)
+target_include_directories(choreo_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
+target_compile_definitions(choreo_unit_tests PRIVATE
+  CHOREO_TEST_PLUGIN_DIR="${CHOREO_TEST_PLUGIN_DIR}"
+  CHOREO_BUILD_PLUGIN_DIR="${CHOREO_PLUGIN_OUTPUT_DIR}")
+add_dependencies(choreo_unit_tests choreo_test_plugins choreo_integrators choreo_particles
+  choreo_environments choreo_header_self_test)
+gtest_discover_tests(choreo_unit_tests TEST_PREFIX "core." PROPERTIES LABELS unit
+  DISCOVERY_TIMEOUT 60)
