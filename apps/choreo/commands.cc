@@ -167,8 +167,9 @@ bool ExecScript(const std::string& path, const Args& script_args) {
     } else {
       // the full traceback: file and line of the failing scene statement (syntax errors too)
       py::module_ tb = py::module_::import("traceback");
-      // the one-argument form takes the traceback from the exception (compile errors have none)
-      py::list lines = tb.attr("format_exception")(e.value());
+      // compile errors come without a traceback object: pass None then
+      py::object trace = e.trace() ? py::reinterpret_borrow<py::object>(e.trace()) : py::none();
+      py::list lines = tb.attr("format_exception")(e.type(), e.value(), trace);
       std::string text;
       for (py::handle l : lines) text += py::str(l).cast<std::string>();
       std::cerr << "error in scene '" << path << "':\n" << text;
