@@ -17,6 +17,7 @@
 #include <cstdio>
 #include <map>
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -36,10 +37,12 @@ constexpr int kVerifySteps = 100;
 constexpr double kVerifyTolerance = 1e-9;
 constexpr double kRatioTarget = 1.2;
 constexpr double kBuildTargetMs = 100.0;
+constexpr int kShowcaseMasses = 21 + 15;
 
 // ---- the chain, as both sides set it up ----
 
-// the defaults of plugins/particles/plugin.cc and of the ground plane
+// the defaults of plugins/particles/plugin.cc and of the ground plane (the hand loop's plane is
+// read at run time, as SpringChain::Project reads it, so the compiler cannot fold its zeros)
 struct ChainSetup {
   int masses = 1000;
   double mass = 0.1;
@@ -49,6 +52,8 @@ struct ChainSetup {
   glm::dvec3 start{0.0, 0.0, 1.0};
   glm::dvec3 direction{1.0, 0.0, 0.0};
   glm::dvec3 gravity{0.0, 0.0, -9.81};
+  glm::dvec3 ground_point{0.0, 0.0, 0.0};
+  glm::dvec3 ground_normal{0.0, 0.0, 1.0};
   double friction = 0.8;
   double restitution = 0.0;
 };
@@ -86,8 +91,9 @@ sdk::Result<KernelChain> MakeKernelChain(const ChainSetup& c) {
   return out;
 }
 
-// The same step written out by hand: SpringChain::Accelerations, the semi-implicit Euler update
-// and SpringChain::Project specialised to the ground plane z = 0 (normal +z, through the origin).
+// The same step written out by hand over flat arrays: SpringChain::Accelerations (without the
+// external-force command slot, which nothing writes here), the semi-implicit Euler update and
+// SpringChain::Project against the default ground plane z = 0.
 class HandChain {
  public:
   explicit HandChain(const ChainSetup& c) : c_(c) {
@@ -138,25 +144,34 @@ class HandChain {
     const size_t n3 = q_.size();
     for (size_t k = 0; k < n3; ++k) v[k] += a[k] * kDt;
     for (size_t k = 0; k < n3; ++k) q[k] += v[k] * kDt;
-    // ground z = 0: push out, remove the approaching normal velocity, Coulomb friction
+    // ground plane: push out, remove the approaching normal velocity, Coulomb friction; written
+    // for a general plane like SpringChain::Project, so the ratio does not credit the hand loop
+    // with arithmetic it skips because the normal is +z
+    const double px = c_.ground_point.x, py = c_.ground_point.y, pz = c_.ground_point.z;
+    const double nx = c_.ground_normal.x, ny = c_.ground_normal.y, nz = c_.ground_normal.z;
     const double mu = c_.friction, e = c_.restitution;
     for (int i = 0; i < n; ++i) {
       double* x = q + 3 * i;
       double* w = v + 3 * i;
-      if (x[2] >= 0.0) continue;
-      const double vn = w[2];
+      const double depth = (x[0] - px) * nx + (x[1] - py) * ny + (x[2] - pz) * nz;
+      if (depth >= 0.0) continue;
+      const double vn = w[0] * nx + w[1] * ny + w[2] * nz;
+      double tx = w[0] - vn * nx, ty = w[1] - vn * ny, tz = w[2] - vn * nz;
       const double dvn = vn < 0.0 ? -(1.0 + e) * vn : 0.0;
-      double tx = w[0], ty = w[1];
-      const double vt_len = std::sqrt(tx * tx + ty * ty);
+      const double vt_len = std::sqrt(tx * tx + ty * ty + tz * tz);
       if (vt_len > 0.0) {
         const double scale = (vt_len - std::min(vt_len, mu * dvn)) / vt_len;
         tx *= scale;
         ty *= scale;
+        tz *= scale;
       }
-      w[0] = tx;
-      w[1] = ty;
-      w[2] = vn + dvn;
-      x[2] = 0.0;
+      const double vn1 = vn + dvn;
+      w[0] = tx + vn1 * nx;
+      w[1] = ty + vn1 * ny;
+      w[2] = tz + vn1 * nz;
+      x[0] -= depth * nx;
+      x[1] -= depth * ny;
+      x[2] -= depth * nz;
     }
   }
 
@@ -169,8 +184,9 @@ class HandChain {
 };
 
 // Steps the kernel and the hand loop kVerifySteps times from the same state and returns "" when
-// every position agrees to kVerifyTolerance, else what differs.
-std::string CompareAfterSteps(const ChainSetup& c, const char* what) {
+// every position and velocity agrees to kVerifyTolerance, else what differs.
+// `worst_dq` keeps the largest position difference seen, for the report.
+std::string CompareAfterSteps(const ChainSetup& c, const char* what, double& worst_dq) {
   auto kernel = MakeKernelChain(c);
   if (!kernel.ok()) return kernel.status().message();
   HandChain hand(c);
@@ -178,47 +194,72 @@ std::string CompareAfterSteps(const ChainSetup& c, const char* what) {
   if (!ok.ok()) return ok.message();
   for (int s = 0; s < kVerifySteps; ++s) hand.Step();
   sdk::ConstStateView state = kernel.value().world->StateOf(kernel.value().index);
-  double worst = 0.0;
-  size_t worst_at = 0;
-  for (size_t k = 0; k < hand.q().size(); ++k) {
-    const double d = std::fabs(state.q[k] - hand.q()[k]);
-    if (!(d <= worst)) {
-      worst = d;
-      worst_at = k;
+  // positions as asked; velocities too, since friction shows up in them first
+  const struct {
+    const char* name;
+    std::span<const double> kernel;
+    const std::vector<double>& hand;
+  } fields[] = {{"q", state.q, hand.q()}, {"qdot", state.v, hand.v()}};
+  for (const auto& f : fields) {
+    double worst = 0.0;
+    size_t worst_at = 0;
+    for (size_t k = 0; k < f.hand.size(); ++k) {
+      const double d = std::fabs(f.kernel[k] - f.hand[k]);
+      if (!(d <= worst)) {
+        worst = d;
+        worst_at = k;
+      }
     }
+    if (&f == &fields[0]) worst_dq = std::max(worst_dq, worst);
+    if (worst <= kVerifyTolerance) continue;
+    char line[256];
+    std::snprintf(line, sizeof line,
+                  "%s: after %d steps %s[%zu] differs by %.3g (kernel %.17g, hand loop %.17g)",
+                  what, kVerifySteps, f.name, worst_at, worst, f.kernel[worst_at],
+                  f.hand[worst_at]);
+    return line;
   }
-  if (worst <= kVerifyTolerance) return "";
-  char line[256];
-  std::snprintf(line, sizeof line,
-                "%s: after %d steps q[%zu] differs by %.3g (kernel %.17g, hand loop %.17g)", what,
-                kVerifySteps, worst_at, worst, state.q[worst_at], hand.q()[worst_at]);
-  return line;
+  return "";
 }
 
-// Checked once per chain size: the benchmark's own start (in the air) and a chain tilted into the
-// ground, so the contact branch with friction is exercised too.
-const std::string& VerifyHandLoop(int masses) {
-  static std::map<int, std::string> verdicts;
+// Checked once per chain size: the benchmark's own start (in the air) and a chain tilted steeply
+// into the ground, so that its springs make it slide there and the contact branch with friction is
+// exercised too.
+struct Verdict {
+  std::string problem;  // "" when the hand loop matches
+  double worst_dq = 0.0;
+};
+
+const Verdict& VerifyHandLoop(int masses) {
+  static std::map<int, Verdict> verdicts;
   auto it = verdicts.find(masses);
   if (it != verdicts.end()) return it->second;
+  Verdict v;
   ChainSetup in_air;
   in_air.masses = masses;
-  std::string verdict = CompareAfterSteps(in_air, "chain in the air");
-  if (verdict.empty()) {
+  v.problem = CompareAfterSteps(in_air, "chain in the air", v.worst_dq);
+  if (v.problem.empty()) {
     ChainSetup on_ground = in_air;
     on_ground.masses = std::min(masses, 1000);
     on_ground.start = {0.0, 0.0, 0.05};
-    on_ground.direction = {1.0, 0.3, -0.1};
-    verdict = CompareAfterSteps(on_ground, "chain tilted into the ground");
+    on_ground.direction = {1.0, 0.3, -0.6};
+    v.problem = CompareAfterSteps(on_ground, "chain tilted into the ground", v.worst_dq);
   }
-  return verdicts.emplace(masses, verdict).first->second;
+  return verdicts.emplace(masses, v).first->second;
 }
 
-void SetStepCounters(benchmark::State& state, int masses) {
-  state.SetItemsProcessed(state.iterations() * masses);
-  state.counters["steps_per_second"] =
-      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+// Every benchmark reports the same counters, since the CSV reporter needs one column set for all
+// rows: masses (in the scene), steps_per_second (0 for the build), verify_max_dq (largest
+// kernel − hand-loop position difference after the check's 100 steps, m; 0 for the build) and
+// cold_ms (the first showcase build of the process; 0 for the step benchmarks).
+void SetCounters(benchmark::State& state, int masses, bool stepping, double verify_max_dq,
+                 double cold_ms) {
+  if (stepping) state.SetItemsProcessed(state.iterations() * masses);
   state.counters["masses"] = masses;
+  state.counters["steps_per_second"] = benchmark::Counter(
+      stepping ? static_cast<double>(state.iterations()) : 0.0, benchmark::Counter::kIsRate);
+  state.counters["verify_max_dq"] = verify_max_dq;
+  state.counters["cold_ms"] = cold_ms;
 }
 
 // ---- the benchmarks ----
@@ -239,15 +280,15 @@ void BM_KernelSpringChain(benchmark::State& state) {
       break;
     }
   }
-  SetStepCounters(state, c.masses);
+  SetCounters(state, c.masses, true, VerifyHandLoop(c.masses).worst_dq, 0.0);
 }
 
 void BM_HandLoopSpringChain(benchmark::State& state) {
   ChainSetup c;
   c.masses = static_cast<int>(state.range(0));
-  const std::string& verdict = VerifyHandLoop(c.masses);
-  if (!verdict.empty()) {
-    state.SkipWithError(("hand loop does not match the kernel: " + verdict).c_str());
+  const Verdict& verdict = VerifyHandLoop(c.masses);
+  if (!verdict.problem.empty()) {
+    state.SkipWithError(("hand loop does not match the kernel: " + verdict.problem).c_str());
     return;
   }
   HandChain hand(c);
@@ -256,7 +297,7 @@ void BM_HandLoopSpringChain(benchmark::State& state) {
     benchmark::DoNotOptimize(hand.q().data());
     benchmark::ClobberMemory();
   }
-  SetStepCounters(state, c.masses);
+  SetCounters(state, c.masses, true, verdict.worst_dq, 0.0);
 }
 
 // scenes/showcase.py without the interpreter; the world is returned so its destruction is not
@@ -309,9 +350,7 @@ void BM_ShowcaseBuild(benchmark::State& state) {
     registry.reset();
     state.ResumeTiming();
   }
-  state.counters["builds_per_second"] =
-      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
-  if (g_cold_build_ms >= 0.0) state.counters["cold_ms"] = g_cold_build_ms;
+  SetCounters(state, kShowcaseMasses, false, 0.0, std::max(g_cold_build_ms, 0.0));
 }
 
 // Both sides take the same fixed number of steps from the same start, so they time the same

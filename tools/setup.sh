@@ -1,0 +1,49 @@
+#!/usr/bin/env bash
+# The project's set-up entry point (README's two commands):
+#   tools/setup.sh demo   install what is missing, build, run the showcase scene into out/
+#   tools/setup.sh test   install what is missing, build, run every test (unit, conformance,
+#                         golden, and the conformance kit's leak check under AddressSanitizer)
+# Works on a fresh Debian 12 machine as root. Idempotent; the build is incremental (ccache).
+set -euo pipefail
+
+mode=${1:-}
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+cd "$root"
+jobs=$(nproc 2>/dev/null || echo 2)
+
+build() {
+  local preset=$1
+  shift
+  echo "== configure and build ($preset)"
+  cmake --preset "$preset" >/dev/null
+  cmake --build --preset "$preset" -j"$jobs" "$@"
+}
+
+case "$mode" in
+  demo)
+    bash tools/install_deps.sh
+    build release
+    mkdir -p out
+    echo "== run scenes/showcase.py"
+    build/release/bin/choreo run scenes/showcase.py --record out/showcase.chrec --every 10 \
+      --summary out/showcase_summary.json
+    echo "== outputs"
+    ls -l out/showcase.chrec out/showcase_summary.json
+    ;;
+  test)
+    bash tools/install_deps.sh
+    build release
+    echo "== tests (release: unit, conformance, golden)"
+    ctest --preset all
+    if [ "${CHOREO_SKIP_ASAN:-0}" != "1" ]; then
+      # the kit's 100 create/destroy cycles, leak-checked: only what that needs is built
+      build asan --target choreo_app choreo_integrators choreo_particles choreo_environments
+      echo "== conformance under AddressSanitizer + LeakSanitizer"
+      ctest --test-dir build/asan -L conformance --output-on-failure -j"$jobs"
+    fi
+    ;;
+  *)
+    echo "usage: tools/setup.sh demo|test" >&2
+    exit 2
+    ;;
+esac
