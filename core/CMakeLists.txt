@@ -23,7 +23,8 @@ install(TARGETS choreo_core LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 add_library(choreo_conformance STATIC
   conformance/conformance.cc conformance/conformance.h conformance/reference_systems.cc
   conformance/reference_systems.h)
-target_include_directories(choreo_conformance PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/conformance)
+target_include_directories(choreo_conformance PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/conformance
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(choreo_conformance PUBLIC choreo::core PRIVATE choreo_flags)
 
 # the Python bindings: one extension module, imported by /usr/bin/python3 and by the host app

@@ -15,7 +15,11 @@
 #include "choreo/core/param_validation.h"
 #include "choreo/core/plugin_registry.h"
 #include "choreo/core/world.h"
+#include "choreo/core/log.h"
 #include "choreo/sdk/integrator.h"
+#include "choreo/sdk/motion_filter.h"
+#include "choreo/sdk/renderer.h"
+#include "geometry_service.h"
 #include "reference_systems.h"
 
 extern "C" int __lsan_do_recoverable_leak_check() __attribute__((weak));
@@ -124,6 +128,58 @@ sdk::Result<std::unique_ptr<World>> BuildWorld(PluginRegistry& reg, const Factor
   return w;
 }
 
+// services for objects made outside a world (renderers, motion filters)
+class DetachedHost final : public sdk::Host {
+ public:
+  void Log(sdk::LogLevel level, std::string_view message) override { core::Log(level, message); }
+  sdk::GeometryService& Geometry() override { return geometry_; }
+  uint64_t Seed() const override { return 0; }
+  const std::string& Name() const override { return name_; }
+  sdk::Object* Lookup(const sdk::ObjectRef&) override { return nullptr; }
+  glm::dvec3 Gravity() const override { return {0.0, 0.0, -9.81}; }
+  double TimeStep() const override { return 0.001; }
+
+ private:
+  core::GeometryServiceImpl geometry_;
+  std::string name_ = "under_test";
+};
+
+// creates a detached object from the example configuration, exercises it once and destroys it
+std::string CreateDetached(const FactoryInfo& f) {
+  Example ex;
+  std::string err = ParseExample(f, ex);
+  if (!err.empty()) return err;
+  std::vector<std::string> problems;
+  sdk::Params params = core::ValidateParams(f.factory->params, f.factory->param_count, ex.params, problems);
+  if (!problems.empty()) return "example parameters do not validate: " + problems[0];
+  DetachedHost host;
+  ChoreoCreateArgs args{sizeof(ChoreoCreateArgs), &params, static_cast<sdk::Host*>(&host), "under_test"};
+  ChoreoStatus status{};
+  void* made = f.factory->create(&args, &status);
+  if (!made) return std::string("create failed: ") + status.message;
+  auto* object = static_cast<sdk::Object*>(made);
+  std::string verdict;
+  if (f.factory->kind == CHOREO_KIND_RENDERER) {
+    sdk::DrawList draw;
+    draw.Sphere({0, 0, 0.5}, 0.5, {1, 0, 0, 1});
+    draw.Plane({0, 0, 0}, {0, 0, 1}, 10, {0.5, 0.5, 0.5, 1});
+    sdk::Image image;
+    image.width = 64;
+    image.height = 48;
+    sdk::Status ok = static_cast<sdk::Renderer*>(object)->Render(draw, sdk::Camera{}, image);
+    if (!ok.ok()) verdict = "Render of a 64x48 frame failed: " + ok.message();
+    else if (image.rgba.size() != 64u * 48u * 4u) verdict = "Render left the image at the wrong size";
+  } else if (f.factory->kind == CHOREO_KIND_MOTION_FILTER) {
+    sdk::Motion motion;
+    motion.coordinate_names = {"x", "y"};
+    motion.frames = {0, 0, 0.1, 0.2, 0.2, 0.4};
+    auto out = static_cast<sdk::MotionFilter*>(object)->Apply(motion);
+    (void)out;  // an error is a valid answer to an arbitrary motion; a crash is not
+  }
+  f.factory->destroy(made);
+  return verdict;
+}
+
 bool Steppable(const FactoryInfo& f) {
   return f.factory->kind != CHOREO_KIND_RENDERER && f.factory->kind != CHOREO_KIND_MOTION_FILTER;
 }
@@ -166,16 +222,7 @@ std::string CheckParams(const FactoryInfo& f) {
 }
 
 std::string CheckCreate(PluginRegistry& reg, const FactoryInfo& f) {
-  if (!Steppable(f)) {
-    // renderers and motion filters are created directly: validate, then create and destroy
-    Example ex;
-    std::string err = ParseExample(f, ex);
-    if (!err.empty()) return err;
-    std::vector<std::string> problems;
-    sdk::Params p = core::ValidateParams(f.factory->params, f.factory->param_count, ex.params, problems);
-    if (!problems.empty()) return "example parameters do not validate: " + problems[0];
-    return "";  // created by the lifecycle check through a world-less host
-  }
+  if (!Steppable(f)) return CreateDetached(f);
   auto w = BuildWorld(reg, f, nullptr);
   if (!w.ok()) return w.status().message();
   sdk::Status ok = w.value()->Prepare();
@@ -275,13 +322,16 @@ std::string CheckFinite(PluginRegistry& reg, const FactoryInfo& f) {
 
 std::string CheckLifecycle(PluginRegistry& reg, const FactoryInfo& f) {
   for (int cycle = 0; cycle < 100; ++cycle) {
-    if (Steppable(f)) {
-      auto built = BuildWorld(reg, f, nullptr);
-      if (!built.ok()) return built.status().message();
-      sdk::Status ok = built.value()->Prepare();
-      if (!ok.ok()) return "cycle " + std::to_string(cycle) + ": " + ok.message();
-      if (!(ok = built.value()->Step(2)).ok()) return ok.message();
+    if (!Steppable(f)) {
+      std::string verdict = CreateDetached(f);
+      if (!verdict.empty()) return "cycle " + std::to_string(cycle) + ": " + verdict;
+      continue;
     }
+    auto built = BuildWorld(reg, f, nullptr);
+    if (!built.ok()) return built.status().message();
+    sdk::Status ok = built.value()->Prepare();
+    if (!ok.ok()) return "cycle " + std::to_string(cycle) + ": " + ok.message();
+    if (!(ok = built.value()->Step(2)).ok()) return ok.message();
   }
   if (__lsan_do_recoverable_leak_check && __lsan_do_recoverable_leak_check() != 0) {
     return "LeakSanitizer found leaks after 100 create/destroy cycles (see the report above)";

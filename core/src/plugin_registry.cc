@@ -11,6 +11,7 @@
 #include <map>
 #include <sstream>
 
+#include "choreo/core/log.h"
 #include "choreo/sdk/version.h"
 
 namespace choreo::core {
@@ -179,6 +180,7 @@ sdk::Status PluginRegistry::LoadFile(const std::string& path) {
   }
   auto reject = [&](const std::string& why) {
     log_.push_back({resolved, false, why});
+    Log(sdk::LogLevel::kInfo, "plugin candidate " + resolved + ": rejected: " + why);
     return sdk::Status::Error("plugin '" + resolved + "' rejected: " + why);
   };
   void* handle = dlopen(resolved.c_str(), RTLD_NOW | RTLD_LOCAL);
@@ -196,12 +198,12 @@ sdk::Status PluginRegistry::LoadFile(const std::string& path) {
   if (ok.ok()) ok = Register(d, resolved);
   if (!ok.ok()) {
     // keep the image mapped: a descriptor that failed registration may still be referenced
-    log_.push_back({resolved, false, ok.message()});
-    return sdk::Status::Error("plugin '" + resolved + "' rejected: " + ok.message());
+    return reject(ok.message());
   }
   impl_->handles.push_back(handle);
   log_.push_back({resolved, true, std::to_string(d->factory_count) + " factories (" + d->name +
                                       " " + d->version + ")"});
+  Log(sdk::LogLevel::kInfo, "plugin candidate " + resolved + ": loaded, " + log_.back().detail);
   return sdk::Status::Ok();
 }
 

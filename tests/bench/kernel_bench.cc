@@ -9,6 +9,7 @@
 // both agree to 1e-9, so the ratio printed at the end compares equal work. BM_ShowcaseBuild is
 // scenes/showcase.py's set-up without the Python interpreter: a fresh registry loads the default
 // plugin folder, then the world is created, given both chains and prepared.
+#include <benchmark/benchmark.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -20,8 +21,6 @@
 #include <span>
 #include <string>
 #include <vector>
-
-#include <benchmark/benchmark.h>
 
 #include "choreo/core/plugin_registry.h"
 #include "choreo/core/world.h"
@@ -360,10 +359,7 @@ void BM_ShowcaseBuild(benchmark::State& state) {
 // in the air.
 constexpr int64_t kStepsSmall = 20000;
 constexpr int64_t kStepsLarge = 500;
-BENCHMARK(BM_KernelSpringChain)
-    ->Arg(1000)
-    ->Iterations(kStepsSmall)
-    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_KernelSpringChain)->Arg(1000)->Iterations(kStepsSmall)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_KernelSpringChain)
     ->Arg(100000)
     ->Iterations(kStepsLarge)

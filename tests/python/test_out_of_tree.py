@@ -1,5 +1,5 @@
-"""Out-of-tree plugins: install the SDK, scaffold a controller and a simulator with
-`choreo new-plugin`, build each against the installed package, and pass the conformance kit."""
+"""Out-of-tree plugins: install the SDK, scaffold one plugin of each kind with `choreo new-plugin`,
+build each against the installed package, pass the conformance kit, and load one in a scene."""
 
 import os
 import subprocess
@@ -40,6 +40,11 @@ class OutOfTreeTest(TempDirMixin, unittest.TestCase):
         r = subprocess.run(["ctest", "--test-dir", build, "--output-on-failure"], capture_output=True, text=True)
         self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
         return plugin
+
+    def test_every_kind_scaffolds_builds_and_conforms(self):
+        for kind in ("integrator", "environment", "motion_filter", "renderer"):
+            with self.subTest(kind=kind):
+                self.scaffold_build_conform("my_" + kind, kind)
 
     def test_controller_and_simulator(self):
         self.scaffold_build_conform("my_pusher", "controller")
