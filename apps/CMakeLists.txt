@@ -6,4 +6,5 @@ target_link_libraries(choreo_app PRIVATE choreo::core choreo_conformance choreo_
   pybind11::embed)
 # the app finds the Python package next to it: <build>/python or <prefix>/lib/choreo/python
 add_dependencies(choreo_app choreo_python)
+target_compile_definitions(choreo_app PRIVATE CHOREO_PYTHON_EXECUTABLE="${Python3_EXECUTABLE}")
 install(TARGETS choreo_app RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -6,12 +6,19 @@ add_library(choreo_core SHARED
   src/plugin_registry.cc
   src/recorder.cc src/recorder.h
   src/scene_runtime.cc
+  src/shape_queries.cc src/shape_queries.h
   src/thread_pool.cc src/thread_pool.h
   src/world.cc
   include/choreo/core/log.h include/choreo/core/param_validation.h
   include/choreo/core/plugin_registry.h include/choreo/core/scene_runtime.h
   include/choreo/core/world.h)
 add_library(choreo::core ALIAS choreo_core)
+# the geometry service's broad phase: Embree 3 when available, else brute force
+if(CHOREO_WITH_EMBREE)
+  target_sources(choreo_core PRIVATE src/embree_geometry.cc src/embree_geometry.h)
+  target_link_libraries(choreo_core PRIVATE embree)
+  target_compile_definitions(choreo_core PRIVATE CHOREO_HAVE_EMBREE=1)
+endif()
 target_include_directories(choreo_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
@@ -32,7 +39,7 @@ pybind11_add_module(choreo_python MODULE python/bindings.cc)
 target_link_libraries(choreo_python PRIVATE choreo::core choreo_flags)
 set_target_properties(choreo_python PROPERTIES OUTPUT_NAME _choreo
   LIBRARY_OUTPUT_DIRECTORY ${CHOREO_PYTHON_OUTPUT_DIR}/choreo
-  INSTALL_RPATH "$ORIGIN/../..")
+  INSTALL_RPATH "$ORIGIN/../../..")
 configure_file(python/choreo/__init__.py ${CHOREO_PYTHON_OUTPUT_DIR}/choreo/__init__.py COPYONLY)
 install(TARGETS choreo_python LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/choreo/python/choreo)
 install(FILES python/choreo/__init__.py DESTINATION ${CMAKE_INSTALL_LIBDIR}/choreo/python/choreo)

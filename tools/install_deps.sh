@@ -7,6 +7,7 @@ packages=(
   build-essential cmake ninja-build ccache pkg-config git
   libglm-dev libeigen3-dev pybind11-dev python3-dev python3-numpy
   libgtest-dev libgmock-dev libbenchmark-dev libpng-dev
+  libembree-dev ffmpeg
 )
 
 missing=()

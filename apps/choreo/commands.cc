@@ -199,6 +199,7 @@ int RunCommand(const Args& args, bool check_only) {
   options.check_only = check_only;
   std::string scene, summary_path;
   Args script_args;
+  bool every_given = false;
   for (size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
     auto value = [&](const char* flag) -> const std::string* {
@@ -224,6 +225,7 @@ int RunCommand(const Args& args, bool check_only) {
         return Usage("--every needs a whole number of steps ≥ 1");
       }
       options.record_every = static_cast<int64_t>(n);
+      every_given = true;
     } else if (a == "--summary") {
       const std::string* v = value("--summary");
       if (!v) return Usage("--summary needs a file path");
@@ -245,6 +247,7 @@ int RunCommand(const Args& args, bool check_only) {
     }
   }
   if (scene.empty()) return Usage(std::string(check_only ? "check" : "run") + " needs a scene script");
+  if (every_given && !options.record) return Usage("--every sets the rate of --record; give --record F too");
   if (!Exists(scene)) {
     std::cerr << "error: scene '" << scene << "' does not exist\n";
     return kSceneError;
@@ -254,7 +257,11 @@ int RunCommand(const Args& args, bool check_only) {
   const auto start = std::chrono::steady_clock::now();
   bool ok;
   {
-    py::scoped_interpreter interpreter;
+    // Debian's interpreter, whatever python3 comes first on PATH (a pyenv shim has no numpy)
+    PyConfig config;
+    PyConfig_InitPythonConfig(&config);
+    PyConfig_SetString(&config, &config.program_name, L"" CHOREO_PYTHON_EXECUTABLE);
+    py::scoped_interpreter interpreter(&config);
     ok = ExecScript(scene, script_args);
     if (ok && runtime.stepped.empty() && !runtime.worlds.empty()) {
       core::World& first = *runtime.worlds.front();
@@ -458,7 +465,6 @@ int ConformanceCommand(const Args& args) {
   conformance::Options options;
   for (size_t i = 0; i < args.size(); ++i) {
     if (args[i] == "--filter" && i + 1 < args.size()) options.filter = args[++i];
-    else if (args[i] == "--verbose") options.verbose = true;
     else if (options.plugin_path.empty() && args[i].rfind("--", 0) != 0) options.plugin_path = args[i];
     else return Usage("unknown option '" + args[i] + "' for conformance");
   }

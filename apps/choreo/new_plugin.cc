@@ -106,6 +106,12 @@ class Push final : public choreo::sdk::Controller {
     binding_ = binding.value();
     return choreo::sdk::Status::Ok();
   }
+  // `force` is LIVE: the world hands over validated values between steps
+  choreo::sdk::Status SetLiveParam(std::string_view name, const choreo::sdk::Value& value) override {
+    if (name != "force") return choreo::sdk::Controller::SetLiveParam(name, value);
+    force_ = std::get<glm::dvec3>(value);
+    return choreo::sdk::Status::Ok();
+  }
   void Compute(const choreo::sdk::StepContext& ctx, choreo::sdk::StateView) override {
     std::span<double> commands = ctx.world->CommandsOf(binding_.object);
     for (int i = 0; i < binding_.size; ++i) commands[binding_.offset + i] += force_[i % 3];

@@ -140,7 +140,7 @@ class DetachedHost final : public sdk::Host {
   double TimeStep() const override { return 0.001; }
 
  private:
-  core::GeometryServiceImpl geometry_;
+  core::BruteForceGeometry geometry_;
   std::string name_ = "under_test";
 };
 
@@ -297,9 +297,9 @@ std::string CheckSnapshot(PluginRegistry& reg, const FactoryInfo& f) {
 
 std::string CheckDeterminism(PluginRegistry& reg, const FactoryInfo& f) {
   if (!Steppable(f)) return "";
-  uint64_t hashes[3] = {};
-  const int threads[3] = {1, 1, 2};
-  for (int k = 0; k < 3; ++k) {
+  uint64_t hashes[4] = {};
+  const int threads[4] = {1, 1, 2, 4};
+  for (int k = 0; k < 4; ++k) {
     auto built = BuildWorld(reg, f, nullptr, threads[k]);
     if (!built.ok()) return built.status().message();
     sdk::Status ok = built.value()->Step(200);
@@ -308,7 +308,30 @@ std::string CheckDeterminism(PluginRegistry& reg, const FactoryInfo& f) {
   }
   if (hashes[0] != hashes[1]) return "two fresh runs of 200 steps differ";
   if (hashes[0] != hashes[2]) return "one thread and two threads give different states after 200 steps";
+  if (hashes[0] != hashes[3]) return "one thread and four threads give different states after 200 steps";
   return "";
+}
+
+// every LIVE parameter accepts its own current value while the world runs
+std::string CheckLive(PluginRegistry& reg, const FactoryInfo& f) {
+  auto built = BuildWorld(reg, f, nullptr);
+  if (!built.ok()) return built.status().message();
+  World& w = *built.value();
+  sdk::Status ok = w.Step(1);
+  if (!ok.ok()) return ok.message();
+  auto index = w.Find("under_test");
+  if (!index.ok()) return index.status().message();
+  std::string problems;
+  for (uint32_t i = 0; i < f.factory->param_count; ++i) {
+    const ChoreoParamSpec& s = f.factory->params[i];
+    if (!(s.flags & CHOREO_PARAM_LIVE)) continue;
+    auto value = w.GetParam(index.value(), s.name);
+    if (!value.ok()) return value.status().message();
+    sdk::Status set = w.SetParam(index.value(), s.name, value.value());
+    if (!set.ok()) problems += "\n  LIVE parameter '" + std::string(s.name) + "' refused a change: " + set.message();
+  }
+  if (!problems.empty()) return "LIVE parameters that cannot change while running (override SetLiveParam):" + problems;
+  return (ok = w.Step(1)).ok() ? "" : ok.message();
 }
 
 std::string CheckFinite(PluginRegistry& reg, const FactoryInfo& f) {
@@ -477,6 +500,9 @@ int Run(const Options& options, std::ostream& out) {
       checks.push_back({"snapshot " + f.id, [&reg, &f] { return CheckSnapshot(reg, f); }});
       checks.push_back({"determinism " + f.id, [&reg, &f] { return CheckDeterminism(reg, f); }});
       checks.push_back({"finite " + f.id, [&reg, &f] { return CheckFinite(reg, f); }});
+      if (f.factory->kind != CHOREO_KIND_INTEGRATOR) {
+        checks.push_back({"live " + f.id, [&reg, &f] { return CheckLive(reg, f); }});
+      }
     }
     checks.push_back({"lifecycle " + f.id, [&reg, &f] { return CheckLifecycle(reg, f); }});
     if (f.factory->kind == CHOREO_KIND_INTEGRATOR) {

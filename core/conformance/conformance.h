@@ -11,7 +11,6 @@ struct Options {
   std::string plugin_path;  ///< the plugin file under test
   std::string filter;       ///< run only checks whose name contains this ("" = all)
   int timeout_seconds = 300;  ///< per check
-  bool verbose = false;
 };
 
 /// Runs every check, prints one line per check and a closing "N passed, M failed" line; returns

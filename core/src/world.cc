@@ -42,6 +42,12 @@ const char* KindName(ChoreoKind kind) {
   return "object";
 }
 
+// "a simulator", "an environment"
+std::string Article(const std::string& noun) {
+  const bool vowel = !noun.empty() && std::string("aeiou").find(noun[0]) != std::string::npos;
+  return (vowel ? "an " : "a ") + noun;
+}
+
 bool ValidObjectName(const std::string& name) {
   if (name.empty()) return false;
   for (char c : name) {
@@ -72,7 +78,7 @@ std::string SourceLocation::Prefix() const {
 
 class ObjectHost final : public sdk::Host {
  public:
-  ObjectHost(World::Impl* world, GeometryServiceImpl* geometry, uint32_t index)
+  ObjectHost(World::Impl* world, ShapeStore* geometry, uint32_t index)
       : world_(world), index_(index), geometry_(geometry, index) {}
   void Log(sdk::LogLevel level, std::string_view message) override;
   sdk::GeometryService& Geometry() override;
@@ -128,7 +134,7 @@ struct World::Impl : public sdk::PrepareContext, public sdk::WorldAccess {
   int64_t step = 0;
   std::string fault;  // set when a run stopped on bad state; the world refuses to step further
   std::vector<double> q, v, aux, cmd;
-  GeometryServiceImpl geometry;
+  std::unique_ptr<ShapeStore> geometry = MakeGeometryService();
   std::unique_ptr<ThreadPool> pool;
   std::unique_ptr<RecordingWriter> recorder;
   std::vector<double> record_buffer;
@@ -171,8 +177,8 @@ struct World::Impl : public sdk::PrepareContext, public sdk::WorldAccess {
     if (!i.ok()) return i.status();
     const Entry& e = entries[i.value()];
     if (!e.info || e.kind() != CHOREO_KIND_SIMULATOR) {
-      return sdk::Status::Error("object " + e.Describe() + " is a " +
-                                (e.info ? KindName(e.kind()) : "object") + ", not a simulator");
+      return sdk::Status::Error("object " + e.Describe() + " is " +
+                                Article(e.info ? KindName(e.kind()) : "object") + ", not a simulator");
     }
     return e.simulator();
   }
@@ -271,6 +277,7 @@ double ObjectHost::TimeStep() const { return world_->settings.dt; }
 
 sdk::Status World::Impl::Validate(std::vector<std::string>& report) {
   std::set<std::string> names;
+  size_t count = 0;
   for (Entry& e : entries) {
     std::vector<std::string> problems;
     if (!ValidObjectName(e.name)) {
@@ -315,8 +322,8 @@ sdk::Status World::Impl::Validate(std::vector<std::string>& report) {
         if (spec.choices && *spec.choices && tf.ok() &&
             std::string(KindName(tf.value()->factory->kind)) != spec.choices) {
           problems.push_back("parameter '" + std::string(spec.name) + "' = '" + target.name +
-                             "' refers to a " + KindName(tf.value()->factory->kind) +
-                             ", expected a " + spec.choices);
+                             "' refers to " + Article(KindName(tf.value()->factory->kind)) +
+                             ", expected " + Article(spec.choices));
         }
       }
       if (f.kind == CHOREO_KIND_SIMULATOR) {
@@ -337,6 +344,7 @@ sdk::Status World::Impl::Validate(std::vector<std::string>& report) {
         }
       }
     }
+    count += problems.size();
     if (!problems.empty()) {
       std::string block = e.where.Prefix() + "object " + e.Describe() + ":";
       for (const std::string& p : problems) {
@@ -350,8 +358,6 @@ sdk::Status World::Impl::Validate(std::vector<std::string>& report) {
     }
   }
   if (report.empty()) return sdk::Status::Ok();
-  size_t count = 0;
-  for (const std::string& r : report) count += static_cast<size_t>(std::count(r.begin(), r.end(), '\n'));
   std::string msg;
   for (const std::string& r : report) msg += r + "\n";
   msg += std::to_string(count) + (count == 1 ? " problem" : " problems") +
@@ -362,7 +368,7 @@ sdk::Status World::Impl::Validate(std::vector<std::string>& report) {
 sdk::Status World::Impl::CreateObjects() {
   for (uint32_t i = 0; i < entries.size(); ++i) {
     Entry& e = entries[i];
-    e.host = std::make_unique<ObjectHost>(this, &geometry, i);
+    e.host = std::make_unique<ObjectHost>(this, geometry.get(), i);
     ChoreoCreateArgs args{sizeof(ChoreoCreateArgs), &e.params, static_cast<sdk::Host*>(e.host.get()),
                           e.name.c_str()};
     ChoreoStatus status{};
@@ -621,8 +627,31 @@ sdk::Status World::Prepare() {
   return sdk::Status::Ok();
 }
 
+namespace {
+
+// true when every |x| ≤ kExplosionBound (NaN fails). Branch-free over the high 32 bits of |x|, so
+// the compiler vectorises it: positive doubles order like their bit patterns, and NaN and Inf sit
+// above every finite bound.
+bool AllWithinBound(std::span<const double> values) {
+  uint64_t bound_bits;
+  std::memcpy(&bound_bits, &kExplosionBound, 8);
+  const uint32_t bound_hi = static_cast<uint32_t>(bound_bits >> 32);
+  uint32_t bad = 0;
+  for (double x : values) {
+    uint64_t bits;
+    std::memcpy(&bits, &x, 8);
+    const uint32_t hi = static_cast<uint32_t>(bits >> 32) & 0x7fffffffu;
+    bad |= hi > bound_hi;
+  }
+  return bad == 0;
+}
+
+}  // namespace
+
 sdk::Status World::Impl::CheckFinite(const Entry& e) {
   auto scan = [&](std::span<const double> values, const char* what) -> sdk::Status {
+    if (AllWithinBound(values)) return sdk::Status::Ok();
+    // the slow path names the first bad value
     for (size_t k = 0; k < values.size(); ++k) {
       if (!std::isfinite(values[k]) || std::fabs(values[k]) > kExplosionBound) {
         std::ostringstream m;
@@ -695,19 +724,25 @@ sdk::Status World::Impl::StepOnce() {
       if (sim->SelfIntegrating()) {
         sim->Step(ctx, state, commands);
       } else {
-        // the state before the step, for Project; the aux block is small, q and v are copied
+        // the state before the step, for Project, copied only for simulators that read it
         thread_local std::vector<double> before;
-        before.assign(state.q.begin(), state.q.end());
-        before.insert(before.end(), state.v.begin(), state.v.end());
+        const bool keep_before = sim->NeedsStateBeforeStep();
+        if (keep_before) {
+          before.assign(state.q.begin(), state.q.end());
+          before.insert(before.end(), state.v.begin(), state.v.end());
+        }
         sdk::Status ok = static_cast<sdk::Integrator*>(e.integrator.object)
                              ->Advance(ctx, *sim, state, commands, settings.dt);
         if (!ok.ok()) {
           step_errors[simulators[k]] = "simulator " + e.Describe() + ": integrator: " + ok.message();
           return;
         }
-        sdk::ConstStateView prior(std::span<const double>(before.data(), state.q.size()),
-                                  std::span<const double>(before.data() + state.q.size(), state.v.size()),
-                                  state.aux);
+        sdk::ConstStateView prior;
+        if (keep_before) {
+          prior = sdk::ConstStateView(std::span<const double>(before.data(), state.q.size()),
+                                      std::span<const double>(before.data() + state.q.size(), state.v.size()),
+                                      state.aux);
+        }
         sim->Project(ctx, prior, state);
       }
     } catch (const std::exception& ex) {

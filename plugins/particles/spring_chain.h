@@ -37,6 +37,7 @@ class SpringChain final : public sdk::Simulator {
                 sdk::SparseTriplets& out_dadv) override;
   void Project(const sdk::StepContext& ctx, sdk::ConstStateView before,
                sdk::StateView after) override;
+  bool NeedsStateBeforeStep() const override { return false; }
   void Positions(sdk::ConstStateView state, std::vector<glm::dvec3>& out) const override;
   glm::dvec3 CenterOfMass(sdk::ConstStateView state) const override;
   void DescribeInterface(sdk::Interface& out) override;

@@ -221,14 +221,14 @@ std::string CompareAfterSteps(const ChainSetup& c, const char* what, double& wor
   return "";
 }
 
-// Checked once per chain size: the benchmark's own start (in the air) and a chain tilted steeply
-// into the ground, so that its springs make it slide there and the contact branch with friction is
-// exercised too.
 struct Verdict {
   std::string problem;  // "" when the hand loop matches
   double worst_dq = 0.0;
 };
 
+// Checked once per chain size: the benchmark's own start (in the air) and a chain tilted steeply
+// into the ground, so that its springs make it slide there and the contact branch with friction is
+// exercised too.
 const Verdict& VerifyHandLoop(int masses) {
   static std::map<int, Verdict> verdicts;
   auto it = verdicts.find(masses);
@@ -352,33 +352,43 @@ void BM_ShowcaseBuild(benchmark::State& state) {
   SetCounters(state, kShowcaseMasses, false, 0.0, std::max(g_cold_build_ms, 0.0));
 }
 
+double MinOf(const std::vector<double>& values) {
+  return *std::min_element(values.begin(), values.end());
+}
+
 // Both sides take the same fixed number of steps from the same start, so they time the same
 // trajectory: with a free iteration count the faster side would run longer and spend a larger
 // share of its steps lying on the ground, where Project does more work. The 1,000-mass chain
 // lands after about 4,500 steps and lies on the ground for the rest; the 100,000-mass one stays
-// in the air.
-constexpr int64_t kStepsSmall = 20000;
-constexpr int64_t kStepsLarge = 500;
-BENCHMARK(BM_KernelSpringChain)->Arg(1000)->Iterations(kStepsSmall)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_KernelSpringChain)
-    ->Arg(100000)
-    ->Iterations(kStepsLarge)
-    ->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_HandLoopSpringChain)
-    ->Arg(1000)
-    ->Iterations(kStepsSmall)
-    ->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_HandLoopSpringChain)
-    ->Arg(100000)
-    ->Iterations(kStepsLarge)
-    ->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_ShowcaseBuild)->Unit(benchmark::kMillisecond);
+// in the air. With repetitions, the minimum is reported next to the median: on a shared machine
+// it is the figure least disturbed by other work.
+void RegisterBenchmarks() {
+  const struct { int64_t masses, steps; } sizes[] = {{1000, 20000}, {100000, 500}};
+  for (const auto& size : sizes) {
+    benchmark::RegisterBenchmark("BM_KernelSpringChain", BM_KernelSpringChain)
+        ->Arg(size.masses)
+        ->Iterations(size.steps)
+        ->Unit(benchmark::kMicrosecond)
+        ->ComputeStatistics("min", MinOf);
+  }
+  for (const auto& size : sizes) {
+    benchmark::RegisterBenchmark("BM_HandLoopSpringChain", BM_HandLoopSpringChain)
+        ->Arg(size.masses)
+        ->Iterations(size.steps)
+        ->Unit(benchmark::kMicrosecond)
+        ->ComputeStatistics("min", MinOf);
+  }
+  benchmark::RegisterBenchmark("BM_ShowcaseBuild", BM_ShowcaseBuild)
+      ->Unit(benchmark::kMillisecond)
+      ->ComputeStatistics("min", MinOf);
+}
 
 // ---- the report: console output plus the kernel / hand-loop ratio ----
 
 // Shows every run like the console reporter, keeps the CPU time per step of each instance (the
-// median when repetitions are asked for) and prints the ratios after the last benchmark. The
-// --benchmark_out file is written by the library's own reporter, untouched.
+// minimum and the median of the repetitions; the single run without repetitions) and prints the
+// ratios after the last benchmark. The --benchmark_out file is written by the library's own
+// reporter, untouched.
 class RatioReporter : public benchmark::ConsoleReporter {
  public:
   using ConsoleReporter::ConsoleReporter;
@@ -387,14 +397,15 @@ class RatioReporter : public benchmark::ConsoleReporter {
     ConsoleReporter::ReportRuns(runs);
     for (const Run& run : runs) {
       if (run.error_occurred) continue;
-      const bool median = run.run_type == Run::RT_Aggregate && run.aggregate_name == "median";
-      if (run.run_type == Run::RT_Aggregate && !median) continue;
       Timing& t = timings_[run.run_name.function_name][run.run_name.args];
-      // a median replaces the single runs of its instance; without one the last run counts
-      if (median || !t.from_median) {
-        t.cpu = ToSeconds(run.GetAdjustedCPUTime(), run.time_unit);
-        t.real = ToSeconds(run.GetAdjustedRealTime(), run.time_unit);
-        t.from_median = median;
+      const Figure f{ToSeconds(run.GetAdjustedCPUTime(), run.time_unit),
+                     ToSeconds(run.GetAdjustedRealTime(), run.time_unit)};
+      if (run.run_type == Run::RT_Iteration) {
+        // a single run stands for both until the aggregates of its repetitions arrive
+        if (!t.aggregated) t.min = t.median = f;
+      } else if (run.aggregate_name == "min" || run.aggregate_name == "median") {
+        (run.aggregate_name == "min" ? t.min : t.median) = f;
+        t.aggregated = true;
       }
     }
   }
@@ -407,26 +418,30 @@ class RatioReporter : public benchmark::ConsoleReporter {
     const auto& hand = timings_["BM_HandLoopSpringChain"];
     bool header = false;
     for (const auto& [args, k] : kernel) {
-      auto h = hand.find(args);
-      if (h == hand.end() || !(h->second.cpu > 0.0)) continue;
+      auto found = hand.find(args);
+      if (found == hand.end() || !(found->second.min.cpu > 0.0)) continue;
+      const Timing& h = found->second;
       if (!header) {
-        std::fprintf(out, "\nkernel / hand loop, per step, same process (target <= %.2f):\n",
-                     kRatioTarget);
+        std::fprintf(out,
+                     "\nkernel / hand loop, CPU time per step, same process (target <= %.2f)%s:\n",
+                     kRatioTarget, k.aggregated ? ", min and median of the repetitions" : "");
         header = true;
       }
-      const double ratio = k.cpu / h->second.cpu;
-      std::fprintf(out,
-                   "  masses=%-8s kernel %10.3f us  hand %10.3f us  ratio %.3f (cpu), %.3f "
-                   "(real)%s%s\n",
-                   args.c_str(), k.cpu * 1e6, h->second.cpu * 1e6, ratio, k.real / h->second.real,
-                   k.from_median ? "  [medians]" : "",
-                   ratio <= kRatioTarget ? "" : "  ABOVE TARGET");
+      const double ratio = k.min.cpu / h.min.cpu;
+      std::fprintf(out, "  masses=%-7s kernel %9.3f us  hand %9.3f us  ratio %.3f", args.c_str(),
+                   k.min.cpu * 1e6, h.min.cpu * 1e6, ratio);
+      if (k.aggregated && h.aggregated) {
+        std::fprintf(out, "  | median: kernel %9.3f us  hand %9.3f us  ratio %.3f",
+                     k.median.cpu * 1e6, h.median.cpu * 1e6, k.median.cpu / h.median.cpu);
+      }
+      std::fprintf(out, "%s\n", ratio <= kRatioTarget ? "" : "  ABOVE TARGET");
     }
     auto build = timings_.find("BM_ShowcaseBuild");
     if (build != timings_.end() && !build->second.empty()) {
       const Timing& b = build->second.begin()->second;
-      std::fprintf(out, "showcase build: %.3f ms (target < %.0f ms)%s", b.real * 1e3,
-                   kBuildTargetMs, b.real * 1e3 < kBuildTargetMs ? "" : "  ABOVE TARGET");
+      std::fprintf(out, "showcase build (wall): %.3f ms min, %.3f ms median (target < %.0f ms)%s",
+                   b.min.real * 1e3, b.median.real * 1e3, kBuildTargetMs,
+                   b.median.real * 1e3 < kBuildTargetMs ? "" : "  ABOVE TARGET");
       if (g_cold_build_ms >= 0.0) {
         std::fprintf(out, "; first build in the process (plugins not yet mapped): %.3f ms",
                      g_cold_build_ms);
@@ -437,9 +452,12 @@ class RatioReporter : public benchmark::ConsoleReporter {
   }
 
  private:
-  struct Timing {
+  struct Figure {
     double cpu = 0.0, real = 0.0;  // seconds per iteration
-    bool from_median = false;
+  };
+  struct Timing {
+    Figure min, median;
+    bool aggregated = false;
   };
   static double ToSeconds(double value, benchmark::TimeUnit unit) {
     switch (unit) {
@@ -463,6 +481,7 @@ class RatioReporter : public benchmark::ConsoleReporter {
 
 int main(int argc, char** argv) {
   using namespace choreo;
+  bench::RegisterBenchmarks();
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   // the cold build first, before anything in the process has mapped a plugin file

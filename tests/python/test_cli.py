@@ -80,7 +80,8 @@ class CliTest(TempDirMixin, unittest.TestCase):
         plugins = os.path.join(os.environ["CHOREO_BUILD_DIR"], "plugins", "particles.so")
         r = run_choreo("conformance", plugins)
         self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
-        self.assertRegex(r.stdout, r"\n8 passed, 0 failed\n")
+        self.assertIn("PASS live choreo.particles.spring_chain", r.stdout)
+        self.assertRegex(r.stdout, r"\n9 passed, 0 failed\n")
 
     def test_conformance_reports_a_crashing_plugin_and_survives(self):
         r = run_choreo("conformance", os.path.join(TEST_PLUGINS, "faulty.so"))

@@ -14,6 +14,7 @@ add_library(choreo_header_self_test OBJECT ${header_tests})
 target_link_libraries(choreo_header_self_test PRIVATE choreo::sdk choreo_flags)
 
 add_executable(choreo_unit_tests
+  core/geometry_test.cc
   core/param_validation_test.cc
   core/plugin_registry_test.cc
   core/recorder_test.cc
@@ -22,6 +23,14 @@ add_executable(choreo_unit_tests
 target_link_libraries(choreo_unit_tests PRIVATE choreo::core choreo_conformance choreo_flags
   GTest::gtest_main GTest::gmock)
 target_include_directories(choreo_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
+# the geometry tests reach the kernel's private backends, compiled in again here
+target_sources(choreo_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/src/shape_queries.cc
+  ${PROJECT_SOURCE_DIR}/core/src/geometry_service.cc)
+if(CHOREO_WITH_EMBREE)
+  target_sources(choreo_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/src/embree_geometry.cc)
+  target_link_libraries(choreo_unit_tests PRIVATE embree)
+  target_compile_definitions(choreo_unit_tests PRIVATE CHOREO_HAVE_EMBREE=1)
+endif()
 target_compile_definitions(choreo_unit_tests PRIVATE
   CHOREO_TEST_PLUGIN_DIR="${CHOREO_TEST_PLUGIN_DIR}"
   CHOREO_BUILD_PLUGIN_DIR="${CHOREO_PLUGIN_OUTPUT_DIR}")

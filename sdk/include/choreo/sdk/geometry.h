@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <functional>
 #include <optional>
+#include <vector>
 
 #include <glm/gtc/quaternion.hpp>
 #include <glm/vec3.hpp>
@@ -21,6 +22,7 @@ enum class ShapeType : int {
   kCapsule,   ///< centre `position`, unit `axis`, `half_height` of the core segment, `radius`
   kCylinder,  ///< centre `position`, unit `axis`, `half_height`, `radius` (capped)
   kBox,       ///< centre `position`, `half_extents` along the axes of `rotation`
+  kMesh,      ///< triangles `vertices` (3 per triangle, world frame); a surface with no inside
 };
 
 /// A shape as registered. Units: metres. `friction` and `restitution` are dimensionless and read
@@ -33,6 +35,7 @@ struct Shape {
   glm::dvec3 half_extents{0.5};
   double radius = 0.5;
   double half_height = 0.5;
+  std::vector<glm::dvec3> vertices;  ///< kMesh only
   double friction = 0.8;
   double restitution = 0.0;
   uint32_t owner = 0xffffffffu;  ///< world index of the registering object (set by the service)
@@ -49,6 +52,7 @@ struct ShapeId {
 /// The closest hit of a ray.
 struct RayHit {
   ShapeId shape;
+  int32_t triangle = -1;  ///< index of the triangle hit, for meshes
   double distance = 0.0;  ///< along the unit direction, metres
   glm::dvec3 point{0.0};
   glm::dvec3 normal{0.0};  ///< outward unit normal at the hit
@@ -57,12 +61,14 @@ struct RayHit {
 /// The closest surface point to a query point.
 struct ClosestPoint {
   ShapeId shape;
+  int32_t triangle = -1;  ///< index of the closest triangle, for meshes
   double distance = 0.0;  ///< signed: negative inside the shape
   glm::dvec3 point{0.0};
   glm::dvec3 normal{0.0};  ///< outward unit normal at `point`
 };
 
-/// Shapes of the world. Edits (Add, Move, Remove) happen between steps, from Prepare, an
+/// Shapes of the world, queried exactly in double precision (a float broad phase, padded, only
+/// selects candidates). Edits (Add, Move, Remove) happen between steps, from Prepare, an
 /// environment's ApplyEdits or an action; queries may come from worker threads during a step
 /// (const methods are thread-safe while no edit is under way).
 class CHOREO_SDK_API GeometryService {

@@ -8,6 +8,9 @@
 
 #include <stddef.h>
 #include <stdint.h>
+#ifdef __cplusplus
+#include <cstddef>  /* defines the standard library's identification macros the build tag reads */
+#endif
 
 #ifdef __cplusplus
 extern "C" {

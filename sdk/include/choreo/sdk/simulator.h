@@ -67,10 +67,14 @@ class CHOREO_SDK_API Simulator : public Object {
   }
 
   /// Called once per world step after integration (floor, collisions, joint limits): `before` is
-  /// the state at the start of the step, `after` the integrated state to correct in place.
+  /// the state at the start of the step (empty views when NeedsStateBeforeStep() is false),
+  /// `after` the integrated state to correct in place.
   virtual void Project(const StepContext& ctx, ConstStateView before, StateView after) {
     (void)ctx, (void)before, (void)after;
   }
+
+  /// False when Project never reads `before`, which spares the world a copy of q and v per step.
+  virtual bool NeedsStateBeforeStep() const { return true; }
 
   /// True when the simulator advances itself (Step) and integrator choice does not apply.
   virtual bool SelfIntegrating() const { return false; }
