@@ -692,11 +692,12 @@ sdk::Status World::Impl::StepOnce() {
                                 std::to_string(step) + ": " + ex.what());
     }
   }
-  // 2. controllers compute commands; additive slots start from zero each step
+  // 2. controllers compute commands; additive slots with a writer start from zero each step (an
+  // unbound one keeps its initial value, so it need not be rewritten)
   for (uint32_t i : simulators) {
     Entry& e = entries[i];
     for (size_t s = 0; s < e.slots.size(); ++s) {
-      if (e.slots[s].additive) {
+      if (e.slots[s].additive && !e.slot_writers[s].empty()) {
         std::fill_n(cmd.begin() + static_cast<long>(e.cmd_off + e.slot_offsets[s]), e.slots[s].size, 0.0);
       }
     }

@@ -2,10 +2,11 @@
 build each against the installed package, pass the conformance kit, and load one in a scene."""
 
 import os
+import re
 import subprocess
 import unittest
 
-from helpers import BUILD_DIR, TempDirMixin, run_choreo
+from helpers import BUILD_DIR, SOURCE_DIR, TempDirMixin, run_choreo
 
 
 def sh(*cmd, cwd=None):
@@ -60,6 +61,20 @@ class OutOfTreeTest(TempDirMixin, unittest.TestCase):
         r = subprocess.run([self.installed_choreo, "run", scene], capture_output=True, text=True, env=env)
         self.assertEqual(r.returncode, 0, r.stderr)
         self.assertIn("bob z", r.stdout)
+
+    def test_plugin_authoring_guide_runs_as_written(self):
+        # every ```sh block of the guide, in order, as one bash -e script from the repository root
+        guide = open(os.path.join(SOURCE_DIR, "docs", "plugin_authoring.md")).read()
+        blocks = re.findall(r"```sh\n(.*?)```", guide, re.S)
+        self.assertGreaterEqual(len(blocks), 3, "the guide lost its runnable commands")
+        work = os.path.join(self.tmp, "work")
+        os.makedirs(work)
+        env = dict(os.environ, WORK=work, CHOREO_PREFIX=self.prefix)
+        env.pop("CHOREO_PLUGIN_PATH", None)
+        r = subprocess.run(["bash", "-e", "-c", "\n".join(blocks)], cwd=SOURCE_DIR, env=env,
+                           capture_output=True, text=True, stdin=subprocess.DEVNULL)
+        self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+        self.assertRegex(r.stdout, r"\d+ passed, 0 failed")
 
 
 if __name__ == "__main__":
