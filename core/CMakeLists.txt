@@ -1,5 +1,6 @@
 # libchoreo_core.so: the kernel. Seen by apps/ only; never includes plugins/.
 add_library(choreo_core SHARED
+  src/detached.cc include/choreo/core/detached.h
   src/geometry_service.cc src/geometry_service.h
   src/log.cc
   src/param_validation.cc
@@ -30,8 +31,7 @@ install(TARGETS choreo_core LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 add_library(choreo_conformance STATIC
   conformance/conformance.cc conformance/conformance.h conformance/reference_systems.cc
   conformance/reference_systems.h)
-target_include_directories(choreo_conformance PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/conformance
-  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_include_directories(choreo_conformance PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/conformance)
 target_link_libraries(choreo_conformance PUBLIC choreo::core PRIVATE choreo_flags)
 
 # the Python bindings: one extension module, imported by /usr/bin/python3 and by the host app

@@ -2,3 +2,4 @@
 add_subdirectory(integrators)
 add_subdirectory(particles)
 add_subdirectory(environments)
+add_subdirectory(render_embree)

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The project's set-up entry point (README's two commands):
 #   tools/setup.sh demo   install what is missing, build, run the showcase scene into out/
+#                         (recording, summary, video and still)
 #   tools/setup.sh test   install what is missing, build, run every test (unit, conformance,
 #                         golden, and the conformance kit's leak check under AddressSanitizer)
 # Works on a fresh Debian 12 machine as root. Idempotent; the build is incremental (ccache).
@@ -10,6 +11,8 @@ mode=${1:-}
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 cd "$root"
 jobs=$(nproc 2>/dev/null || echo 2)
+# clones in other folders share the compiler cache
+export CCACHE_BASEDIR="$root" CCACHE_NOHASHDIR=1
 
 build() {
   local preset=$1
@@ -26,9 +29,10 @@ case "$mode" in
     mkdir -p out
     echo "== run scenes/showcase.py"
     build/release/bin/choreo run scenes/showcase.py --record out/showcase.chrec --every 10 \
-      --summary out/showcase_summary.json
+      --summary out/showcase_summary.json --render out/showcase.mp4 --still out/showcase.png \
+      --size 1280x720
     echo "== outputs"
-    ls -l out/showcase.chrec out/showcase_summary.json
+    ls -l out/showcase.chrec out/showcase_summary.json out/showcase.mp4 out/showcase.png
     ;;
   test)
     bash tools/install_deps.sh

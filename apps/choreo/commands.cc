@@ -18,6 +18,7 @@
 #include "choreo/core/world.h"
 #include "choreo/sdk/version.h"
 #include "conformance.h"
+#include "render_output.h"
 
 namespace py = pybind11;
 
@@ -31,7 +32,9 @@ constexpr int kSceneError = 1;
 const char* kUsage = R"(usage: choreo COMMAND [ARGS]
 
   run SCENE.py [--until T] [--record F] [--every N] [--summary F] [--quiet]
-                                 run a scene script headless
+               [--render out.mp4|out.png|out/frames/] [--still F.png] [--size WxH] [--fps N]
+               [--samples N]     run a scene script headless; --render draws it with the
+                                 ray tracer at N frames per simulated second
   check SCENE.py                 validate a scene (create its objects) without stepping
   view SCENE.py                  interactive viewer (needs the render_gl plugin)
   plugins [--describe ID] [--json] [--verbose]
@@ -200,6 +203,8 @@ int RunCommand(const Args& args, bool check_only) {
   std::string scene, summary_path;
   Args script_args;
   bool every_given = false;
+  bool rendering = false;
+  RenderOptions render;
   for (size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
     auto value = [&](const char* flag) -> const std::string* {
@@ -232,11 +237,27 @@ int RunCommand(const Args& args, bool check_only) {
       summary_path = *v;
     } else if (a == "--quiet") {
       options.progress = false;
-    } else if (a == "--render" || a == "--size" || a == "--fps") {
-      std::cerr << "choreo: " << a
-                << " needs the render_embree renderer plugin, which this build does not have yet; "
-                   "record with --record and plot with choreo.load()\n";
-      return kUsageError;
+    } else if (a == "--render" || a == "--still") {
+      const std::string* v = value(a.c_str());
+      if (!v) return Usage(a + " needs a path");
+      (a == "--render" ? render.path : render.still) = *v;
+      rendering = true;
+    } else if (a == "--size") {
+      const std::string* v = value("--size");
+      if (!v) return Usage("--size needs WIDTHxHEIGHT");
+      sdk::Status ok = ParseSize(*v, render.width, render.height);
+      if (!ok.ok()) return Usage(ok.message());
+    } else if (a == "--fps" || a == "--samples") {
+      const std::string* v = value(a.c_str());
+      double n = 0;
+      if (!v || !ParseDouble(*v, n) || n <= 0 || (a == "--samples" && (n != std::floor(n) || n > 1024))) {
+        return Usage(a + (a == "--fps" ? " needs frames per second > 0" : " needs a whole number of samples, 1 to 1024"));
+      }
+      if (a == "--fps") {
+        render.fps = n;
+      } else {
+        render.samples = static_cast<int>(n);
+      }
     } else if (a == "--") {
       script_args.assign(args.begin() + static_cast<long>(i) + 1, args.end());
       break;
@@ -248,12 +269,27 @@ int RunCommand(const Args& args, bool check_only) {
   }
   if (scene.empty()) return Usage(std::string(check_only ? "check" : "run") + " needs a scene script");
   if (every_given && !options.record) return Usage("--every sets the rate of --record; give --record F too");
+  if (rendering && render.path.empty()) return Usage("--still is written with --render; give --render too");
   if (!Exists(scene)) {
     std::cerr << "error: scene '" << scene << "' does not exist\n";
     return kSceneError;
   }
   core::SceneRuntime& runtime = core::SceneRuntime::Get();
   runtime.options = options;
+  // every render option is checked before the scene runs, so a typo costs no simulation
+  std::unique_ptr<RenderOutput> output;
+  if (rendering && !check_only) {
+    auto made = RenderOutput::Create(render);
+    if (!made.ok()) {
+      std::cerr << "error: " << made.status().message() << "\n";
+      return kUsageError;
+    }
+    output = std::move(made).value();
+    runtime.on_world_created = [&output, attached = false](core::World& world) mutable {
+      if (!attached) output->Attach(world);
+      attached = true;
+    };
+  }
   const auto start = std::chrono::steady_clock::now();
   bool ok;
   {
@@ -289,6 +325,24 @@ int RunCommand(const Args& args, bool check_only) {
       }
       if (ok) std::cout << "scene '" << scene << "' is valid (" << runtime.worlds.size() << " world(s))\n";
     }
+    if (output) {
+      const core::World* first = runtime.worlds.empty() ? nullptr : runtime.worlds.front().get();
+      sdk::Status done = output->Finish();
+      if (first && !first->frame_error().ok()) {
+        std::cerr << "error: rendering failed: " << first->frame_error().message()
+                  << " (the simulation ran to its end"
+                  << (options.record ? " and its recording is complete" : "") << ")\n";
+        ok = false;
+      } else if (!done.ok()) {
+        std::cerr << "error: " << done.message() << "\n";
+        ok = false;
+      } else {
+        std::cerr << "wrote " << render.path << " (" << output->frames() << " frames, " << render.width
+                  << "x" << render.height << ")" << (render.still.empty() ? "" : " and " + render.still)
+                  << "\n";
+      }
+      runtime.on_world_created = nullptr;
+    }
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (!summary_path.empty()) {
       std::ofstream out(summary_path);
@@ -307,9 +361,16 @@ int RunCommand(const Args& args, bool check_only) {
 }
 
 int ViewCommand(const Args& args) {
-  (void)args;
-  std::cerr << "choreo view: the interactive viewer (render_gl plugin) is not part of this build "
-               "yet; use `choreo run SCENE.py --record out.chrec` and choreo.load() to inspect a run\n";
+  const std::string scene = args.empty() ? "SCENE.py" : args[0];
+  const char* display = std::getenv("DISPLAY");
+  const char* wayland = std::getenv("WAYLAND_DISPLAY");
+  if ((!display || !*display) && (!wayland || !*wayland)) {
+    std::cerr << "choreo view: no display (DISPLAY is not set), so no window can open; render the "
+                 "scene headless instead:\n  choreo run " << scene << " --render out.mp4 --still out.png\n";
+    return kUsageError;
+  }
+  std::cerr << "choreo view: the interactive viewer (render_gl plugin) is not part of this build yet; "
+               "render the scene instead:\n  choreo run " << scene << " --render out.mp4 --still out.png\n";
   return kUsageError;
 }
 

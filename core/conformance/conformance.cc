@@ -15,11 +15,11 @@
 #include "choreo/core/param_validation.h"
 #include "choreo/core/plugin_registry.h"
 #include "choreo/core/world.h"
+#include "choreo/core/detached.h"
 #include "choreo/core/log.h"
 #include "choreo/sdk/integrator.h"
 #include "choreo/sdk/motion_filter.h"
 #include "choreo/sdk/renderer.h"
-#include "geometry_service.h"
 #include "reference_systems.h"
 
 extern "C" int __lsan_do_recoverable_leak_check() __attribute__((weak));
@@ -128,36 +128,14 @@ sdk::Result<std::unique_ptr<World>> BuildWorld(PluginRegistry& reg, const Factor
   return w;
 }
 
-// services for objects made outside a world (renderers, motion filters)
-class DetachedHost final : public sdk::Host {
- public:
-  void Log(sdk::LogLevel level, std::string_view message) override { core::Log(level, message); }
-  sdk::GeometryService& Geometry() override { return geometry_; }
-  uint64_t Seed() const override { return 0; }
-  const std::string& Name() const override { return name_; }
-  sdk::Object* Lookup(const sdk::ObjectRef&) override { return nullptr; }
-  glm::dvec3 Gravity() const override { return {0.0, 0.0, -9.81}; }
-  double TimeStep() const override { return 0.001; }
-
- private:
-  core::BruteForceGeometry geometry_;
-  std::string name_ = "under_test";
-};
-
 // creates a detached object from the example configuration, exercises it once and destroys it
 std::string CreateDetached(const FactoryInfo& f) {
   Example ex;
   std::string err = ParseExample(f, ex);
   if (!err.empty()) return err;
-  std::vector<std::string> problems;
-  sdk::Params params = core::ValidateParams(f.factory->params, f.factory->param_count, ex.params, problems);
-  if (!problems.empty()) return "example parameters do not validate: " + problems[0];
-  DetachedHost host;
-  ChoreoCreateArgs args{sizeof(ChoreoCreateArgs), &params, static_cast<sdk::Host*>(&host), "under_test"};
-  ChoreoStatus status{};
-  void* made = f.factory->create(&args, &status);
-  if (!made) return std::string("create failed: ") + status.message;
-  auto* object = static_cast<sdk::Object*>(made);
+  auto made = core::DetachedObject::Create(f, ex.params, "under_test");
+  if (!made.ok()) return made.status().message();
+  sdk::Object* object = made.value()->object();
   std::string verdict;
   if (f.factory->kind == CHOREO_KIND_RENDERER) {
     sdk::DrawList draw;
@@ -176,7 +154,6 @@ std::string CreateDetached(const FactoryInfo& f) {
     auto out = static_cast<sdk::MotionFilter*>(object)->Apply(motion);
     (void)out;  // an error is a valid answer to an arbitrary motion; a crash is not
   }
-  f.factory->destroy(made);
   return verdict;
 }
 
@@ -230,12 +207,10 @@ std::string CheckCreate(PluginRegistry& reg, const FactoryInfo& f) {
 }
 
 std::string CheckBounds(PluginRegistry& reg, const FactoryInfo& f) {
-  if (!Steppable(f)) return "";
   Example ex;
   std::string err = ParseExample(f, ex);
   if (!err.empty()) return err;
   std::string problems;
-  int tried = 0;
   const ChoreoFactory& fac = *f.factory;
   for (uint32_t i = 0; i < fac.param_count; ++i) {
     const ChoreoParamSpec& s = fac.params[i];
@@ -255,10 +230,15 @@ std::string CheckBounds(PluginRegistry& reg, const FactoryInfo& f) {
       } else {
         params[s.name] = sdk::Value{glm::dvec2(bad)};
       }
-      auto w = BuildWorld(reg, f, &params);
-      if (!w.ok()) return w.status().message();
-      ++tried;
-      sdk::Status ok = w.value()->Prepare();
+      sdk::Status ok = sdk::Status::Ok();
+      if (Steppable(f)) {
+        auto w = BuildWorld(reg, f, &params);
+        if (!w.ok()) return w.status().message();
+        ok = w.value()->Prepare();
+      } else {
+        auto made = core::DetachedObject::Create(f, params, "under_test");
+        if (!made.ok()) ok = made.status();
+      }
       const std::string quoted = "'" + std::string(s.name) + "'";
       if (ok.ok()) {
         problems += "\n  " + quoted + " = " + Fmt(bad) + " (just " + (side ? "above" : "below") +

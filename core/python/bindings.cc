@@ -4,6 +4,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <optional>
 #include <stdexcept>
 
 #include "choreo/core/param_validation.h"
@@ -173,7 +174,9 @@ class PyWorld {
     s.ground = ground;
     s.where = {std::move(file), line};
     world_ = std::shared_ptr<World>(Take(World::Create(std::move(s))).release());
-    choreo::core::SceneRuntime::Get().worlds.push_back(world_);
+    auto& runtime = choreo::core::SceneRuntime::Get();
+    runtime.worlds.push_back(world_);
+    if (runtime.on_world_created) runtime.on_world_created(*world_);
   }
   World& w() { return *world_; }
   std::shared_ptr<World> world_;
@@ -266,6 +269,22 @@ PYBIND11_MODULE(_choreo, m) {
       .def("record", [](PyWorld& self, const std::string& path,
                         int64_t every) { Check(self.w().Record(path, every)); })
       .def("stop_recording", [](PyWorld& self) { self.w().StopRecording(); })
+      .def("set_view",
+           [](PyWorld& self, std::optional<std::vector<double>> eye,
+              std::optional<std::vector<double>> target, const std::string& follow, double fov) {
+             World::View v;
+             auto vec = [](const std::vector<double>& x, const char* what) {
+               if (x.size() != 3) throw SceneError(std::string("camera: ") + what + " needs 3 components");
+               return glm::dvec3(x[0], x[1], x[2]);
+             };
+             if (eye) v.eye = vec(*eye, "eye");
+             if (target) v.target = vec(*target, "target");
+             if (!follow.empty()) (void)Take(self.w().Find(follow));
+             if (!(fov > 0.0 && fov < 3.1)) throw SceneError("camera: fov must be in (0, 3.1) rad");
+             v.follow = follow;
+             v.vertical_fov = fov;
+             self.w().SetView(v);
+           })
       .def("draw_count", [](PyWorld& self) {
         choreo::sdk::DrawList list;
         self.w().BuildDrawList(list);

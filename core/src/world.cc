@@ -140,6 +140,11 @@ struct World::Impl : public sdk::PrepareContext, public sdk::WorldAccess {
   std::vector<double> record_buffer;
   std::vector<std::string> warnings;
   std::vector<uint32_t> simulators, controllers, environments;
+  World::FrameFn frame_fn;
+  double frame_interval = 0.0;
+  double next_frame_time = 0.0;
+  sdk::Status frame_error = sdk::Status::Ok();
+  World::View view;
   uint32_t preparing = 0;  // index of the object inside Prepare (for BindCommand)
   std::vector<std::string> step_errors;  // one per simulator, filled by worker threads
   std::mutex log_mutex;
@@ -245,6 +250,7 @@ struct World::Impl : public sdk::PrepareContext, public sdk::WorldAccess {
   sdk::Status CreateObjects();
   void Layout();
   sdk::Status StepOnce();
+  void MaybeFrame(World& self);
   sdk::Status CheckFinite(const Entry& e);
   sdk::Status SampleRecording();
   void CollectRecordedFields(std::vector<RecordedField>& out);
@@ -791,19 +797,50 @@ sdk::Status World::Impl::SampleRecording() {
   return recorder->Append(time, record_buffer);
 }
 
+void World::Impl::MaybeFrame(World& self) {
+  if (!frame_fn || time + 0.5 * settings.dt < next_frame_time) return;
+  next_frame_time += frame_interval;
+  // frames are a view of the world: a failing one is dropped, the simulation goes on
+  sdk::Status ok = sdk::Status::Ok();
+  try {
+    ok = frame_fn(self);
+  } catch (const std::exception& e) {
+    ok = sdk::Status::Error(std::string("frame callback threw: ") + e.what());
+  }
+  if (!ok.ok()) {
+    frame_error = ok;
+    frame_fn = nullptr;
+    Warn("frames stopped at t = " + sdk::FormatValue(time) + " s: " + ok.message() +
+         "; the simulation and its recording go on");
+  }
+}
+
 sdk::Status World::Step(int64_t n) {
   sdk::Status ok = Prepare();
   if (!ok.ok()) return ok;
   if (!impl_->fault.empty()) return sdk::Status::Error(impl_->fault);
+  impl_->MaybeFrame(*this);
   for (int64_t k = 0; k < n; ++k) {
     ok = impl_->StepOnce();
     if (!ok.ok()) {
       impl_->fault = ok.message();
       return ok;
     }
+    impl_->MaybeFrame(*this);
   }
   return sdk::Status::Ok();
 }
+
+void World::SetFrameCallback(double interval, FrameFn fn) {
+  impl_->frame_fn = std::move(fn);
+  impl_->frame_interval = interval > 0.0 ? interval : impl_->settings.dt;
+  impl_->next_frame_time = impl_->time;
+  impl_->frame_error = sdk::Status::Ok();
+}
+
+const sdk::Status& World::frame_error() const { return impl_->frame_error; }
+void World::SetView(View view) { impl_->view = std::move(view); }
+const World::View& World::view() const { return impl_->view; }
 
 sdk::Status World::RunUntil(double until, const ProgressFn& progress) {
   sdk::Status ok = Prepare();
@@ -820,6 +857,7 @@ sdk::Status World::RunUntil(double until, const ProgressFn& progress) {
   const double dt = impl_->settings.dt;
   // the number of steps is fixed up front so the end time does not depend on rounding drift
   const int64_t total = std::max<int64_t>(0, static_cast<int64_t>(std::llround((until - impl_->time) / dt)));
+  impl_->MaybeFrame(*this);  // a run of no steps still shows its first frame
   for (int64_t k = 0; k < total; ++k) {
     ok = Step(1);
     if (!ok.ok()) break;

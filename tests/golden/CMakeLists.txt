@@ -15,3 +15,13 @@ foreach(scene showcase)
             --exact ${exact})
   set_tests_properties(golden.${scene} PROPERTIES LABELS golden TIMEOUT 600)
 endforeach()
+
+# the renderer's golden image
+if(TARGET choreo_render_embree)
+  add_test(NAME golden.image.render_reference
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run_image.py
+            --choreo $<TARGET_FILE:choreo_app>
+            --scene ${PROJECT_SOURCE_DIR}/scenes/render_reference.py
+            --image ${CMAKE_CURRENT_SOURCE_DIR}/images/render_reference.png)
+  set_tests_properties(golden.image.render_reference PROPERTIES LABELS golden TIMEOUT 300)
+endif()

@@ -262,6 +262,14 @@ class World:
         """Every object as a dict (name, type, kind), in scene order."""
         return self._w.objects()
 
+    def camera(self, eye=None, target=None, follow=None, fov=0.8):
+        """How renderers see the scene (`choreo run --render`): eye and target in metres (default:
+        framed to fit every object), `follow` an object (Handle or name) whose centre of mass the
+        camera tracks at a fixed offset, `fov` the vertical field of view in radians."""
+        name = follow.name if isinstance(follow, Handle) else (follow or "")
+        self._w.set_view(None if eye is None else [float(x) for x in eye],
+                         None if target is None else [float(x) for x in target], str(name), float(fov))
+
     # ---- state ----
 
     def snapshot(self):

@@ -2,6 +2,7 @@
 // which shares this library with the app), and what they leave behind for it.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -30,6 +31,9 @@ class SceneRuntime {
   std::vector<std::shared_ptr<World>> worlds;
   /// Worlds on which the script called run() or step().
   std::vector<World*> stepped;
+  /// Called by the Python module for each world a script creates (the host app attaches its
+  /// renderer to the first one).
+  std::function<void(World&)> on_world_created;
 };
 
 }  // namespace choreo::core

@@ -6,6 +6,7 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -165,6 +166,25 @@ class World {
   void StopRecording();
   /// Every simulator and environment describes itself.
   void BuildDrawList(sdk::DrawList& out) const;
+
+  /// Called with the world between steps at a fixed simulated-time interval (the display or
+  /// video rate): once when first called for, then whenever time has advanced by `interval`.
+  /// A callback that returns an error is dropped and the run goes on (a failed render never
+  /// loses the simulation); the error is kept in frame_error().
+  using FrameFn = std::function<sdk::Status(World& world)>;
+  void SetFrameCallback(double interval, FrameFn fn);
+  /// The error of a dropped frame callback, or Ok.
+  const sdk::Status& frame_error() const;
+
+  /// How the scene wants to be seen (set by the scene script; renderers read it).
+  struct View {
+    std::optional<glm::dvec3> eye;     ///< camera position, m (default: framed from the scene)
+    std::optional<glm::dvec3> target;  ///< looked-at point, m
+    std::string follow;                ///< object whose centre of mass the camera tracks
+    double vertical_fov = 0.8;         ///< rad
+  };
+  void SetView(View view);
+  const View& view() const;
 
   /// Messages for the log: the kernel's and the objects' warnings since creation.
   const std::vector<std::string>& warnings() const;
