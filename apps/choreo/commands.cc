@@ -19,6 +19,7 @@
 #include "choreo/sdk/version.h"
 #include "conformance.h"
 #include "render_output.h"
+#include "view_session.h"
 
 namespace py = pybind11;
 
@@ -36,7 +37,8 @@ const char* kUsage = R"(usage: choreo COMMAND [ARGS]
                [--samples N]     run a scene script headless; --render draws it with the
                                  ray tracer at N frames per simulated second
   check SCENE.py                 validate a scene (create its objects) without stepping
-  view SCENE.py                  interactive viewer (needs the render_gl plugin)
+  view SCENE.py [--size WxH] [--screenshot F.png] [--frames N]
+                                 interactive viewer (the render_gl plugin)
   plugins [--describe ID] [--json] [--verbose]
                                  list factories and their parameter schemas
   conformance PLUGIN.so [--filter S]
@@ -361,17 +363,84 @@ int RunCommand(const Args& args, bool check_only) {
 }
 
 int ViewCommand(const Args& args) {
-  const std::string scene = args.empty() ? "SCENE.py" : args[0];
+  std::string scene, viewer_id = "choreo.render_gl.viewer";
+  sdk::ViewerOptions view;
+  for (size_t i = 0; i < args.size(); ++i) {
+    if (args[i] == "--size" && i + 1 < args.size()) {
+      sdk::Status ok = ParseSize(args[++i], view.width, view.height);
+      if (!ok.ok()) return Usage(ok.message());
+    } else if (args[i] == "--frames" && i + 1 < args.size()) {
+      double n = 0;
+      if (!ParseDouble(args[++i], n) || n < 0 || n != std::floor(n)) return Usage("--frames needs a whole number");
+      view.max_frames = static_cast<int>(n);
+    } else if (args[i] == "--screenshot" && i + 1 < args.size()) {
+      view.screenshot_path = args[++i];
+    } else if (args[i] == "--viewer" && i + 1 < args.size()) {
+      viewer_id = args[++i];
+    } else if (scene.empty() && args[i].rfind("--", 0) != 0) {
+      scene = args[i];
+    } else {
+      return Usage("unknown option '" + args[i] + "' for view");
+    }
+  }
+  if (scene.empty()) return Usage("view needs a scene script");
+  const std::string headless = "render the scene headless instead:\n  choreo run " + scene +
+                               " --render out.mp4 --still out.png\n";
   const char* display = std::getenv("DISPLAY");
   const char* wayland = std::getenv("WAYLAND_DISPLAY");
   if ((!display || !*display) && (!wayland || !*wayland)) {
-    std::cerr << "choreo view: no display (DISPLAY is not set), so no window can open; render the "
-                 "scene headless instead:\n  choreo run " << scene << " --render out.mp4 --still out.png\n";
+    std::cerr << "choreo view: no display (DISPLAY is not set), so no window can open; " << headless;
     return kUsageError;
   }
-  std::cerr << "choreo view: the interactive viewer (render_gl plugin) is not part of this build yet; "
-               "render the scene instead:\n  choreo run " << scene << " --render out.mp4 --still out.png\n";
-  return kUsageError;
+  auto factory = core::PluginRegistry::Global().Find(viewer_id);
+  if (!factory.ok()) {
+    std::cerr << "choreo view: the viewer '" << viewer_id << "' is not available: " << factory.status().message()
+              << "\n" << headless;
+    return kUsageError;
+  }
+  if (!Exists(scene)) {
+    std::cerr << "error: scene '" << scene << "' does not exist\n";
+    return kSceneError;
+  }
+  view.title = "choreo view " + scene;
+  // the script builds the scene (its run() calls only prepare); the viewer then drives it
+  core::SceneRuntime& runtime = core::SceneRuntime::Get();
+  runtime.options = core::SceneRunOptions{};
+  runtime.options.check_only = true;
+  bool ok;
+  {
+    PyConfig config;
+    PyConfig_InitPythonConfig(&config);
+    PyConfig_SetString(&config, &config.program_name, L"" CHOREO_PYTHON_EXECUTABLE);
+    py::scoped_interpreter interpreter(&config);
+    ok = ExecScript(scene, {});
+    if (ok && runtime.worlds.empty()) {
+      std::cerr << "error: the scene made no world to view\n";
+      ok = false;
+    }
+    if (ok) {
+      core::World& world = *runtime.worlds.front();
+      sdk::Status status = world.Prepare();
+      auto made = status.ok() ? core::DetachedObject::Create(*factory.value(), {}, "viewer")
+                              : sdk::Result<std::unique_ptr<core::DetachedObject>>(status);
+      auto* viewer = made.ok() ? made.value()->object()->As<sdk::InteractiveViewer>() : nullptr;
+      if (!made.ok()) {
+        status = made.status();
+      } else if (!viewer) {
+        status = sdk::Status::Error("'" + viewer_id + "' cannot run an interactive window");
+      } else {
+        ViewSession session(world);
+        status = viewer->Run(session, view);
+      }
+      if (!status.ok()) {
+        std::cerr << "choreo view: " << status.message() << "\n" << headless;
+        ok = false;
+      }
+    }
+    runtime.stepped.clear();
+    runtime.worlds.clear();
+  }
+  return ok ? 0 : kSceneError;
 }
 
 namespace {

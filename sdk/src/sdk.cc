@@ -13,6 +13,7 @@
 #include "choreo/sdk/params.h"
 #include "choreo/sdk/plugin_abi.h"
 #include "choreo/sdk/version.h"
+#include "choreo/sdk/viewer.h"
 
 namespace choreo::sdk {
 
@@ -167,4 +168,7 @@ MotionFilter::~MotionFilter() = default;
 Renderer::~Renderer() = default;
 Host::~Host() = default;
 GeometryService::~GeometryService() = default;
+ViewerSession::~ViewerSession() = default;
+InteractiveViewer::~InteractiveViewer() = default;
+PickTarget::~PickTarget() = default;
 }  // namespace choreo::sdk

@@ -1,0 +1,123 @@
+// ViewerSession over a world (see view_session.h).
+#include "view_session.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <glm/geometric.hpp>
+
+namespace choreo::app {
+
+namespace {
+const char* KindName(ChoreoKind k) {
+  static const char* names[] = {"simulator", "integrator", "controller", "environment",
+                                "motion_filter", "renderer"};
+  return names[k];
+}
+}  // namespace
+
+ViewSession::ViewSession(core::World& world, int max_frames) : world_(world), max_frames_(max_frames) {
+  history_.push_back(world_.Snapshot());
+}
+
+double ViewSession::Time() const { return world_.time(); }
+double ViewSession::TimeStep() const { return world_.settings().dt; }
+
+sdk::Status ViewSession::Step(int steps) {
+  // stepping from an earlier frame continues from the newest one
+  if (current_ != FrameCount() - 1) {
+    sdk::Status ok = SeekFrame(FrameCount() - 1);
+    if (!ok.ok()) return ok;
+  }
+  sdk::Status ok = world_.Step(steps);
+  if (!ok.ok()) {
+    status_ = ok.message();
+    return ok;
+  }
+  if (FrameCount() >= max_frames_) {
+    status_ = "timeline full (" + std::to_string(max_frames_) + " frames): oldest frames dropped";
+    history_.erase(history_.begin());
+  }
+  history_.push_back(world_.Snapshot());
+  current_ = FrameCount() - 1;
+  return sdk::Status::Ok();
+}
+
+sdk::Status ViewSession::SeekFrame(int frame) {
+  if (frame < 0 || frame >= FrameCount()) {
+    return sdk::Status::Error("frame " + std::to_string(frame) + " is outside the timeline [0, " +
+                              std::to_string(FrameCount() - 1) + "]");
+  }
+  sdk::Status ok = world_.Restore(history_[frame]);
+  if (ok.ok()) current_ = frame;
+  return ok;
+}
+
+void ViewSession::BuildDrawList(sdk::DrawList& out) { world_.BuildDrawList(out); }
+
+sdk::Camera ViewSession::SceneCamera() {
+  sdk::DrawList draw;
+  world_.BuildDrawList(draw);
+  glm::dvec3 lo(1e300), hi(-1e300);
+  for (const sdk::Primitive& p : draw.primitives) {
+    if (p.type == sdk::PrimitiveType::kPlane || p.type == sdk::PrimitiveType::kLabel) continue;
+    lo = glm::min(lo, glm::min(p.a, p.b) - glm::dvec3(p.radius));
+    hi = glm::max(hi, glm::max(p.a, p.b) + glm::dvec3(p.radius));
+  }
+  if (lo.x > hi.x) lo = hi = glm::dvec3(0.0);
+  const core::World::View& view = world_.view();
+  sdk::Camera cam;
+  cam.vertical_fov = view.vertical_fov;
+  cam.target = view.target.value_or(0.5 * (lo + hi));
+  const double radius = std::max(0.5, 0.5 * glm::length(hi - lo));
+  cam.eye = view.eye.value_or(cam.target + 1.05 * radius / std::sin(0.5 * cam.vertical_fov) *
+                                               glm::normalize(glm::dvec3(0.55, -1.0, 0.6)));
+  return cam;
+}
+
+std::vector<sdk::ViewedObject> ViewSession::Objects() {
+  std::vector<sdk::ViewedObject> out;
+  const auto objects = world_.Objects();
+  for (uint32_t i = 0; i < objects.size(); ++i) {
+    sdk::ViewedObject v{objects[i].name, objects[i].type_id, KindName(objects[i].kind), {}, {}};
+    auto schema = world_.Schema(i);
+    if (schema.ok()) v.schema = schema.value();
+    v.probes = world_.ProbeNames(i);
+    out.push_back(std::move(v));
+  }
+  return out;
+}
+
+sdk::Result<sdk::Value> ViewSession::GetParam(const std::string& object, const std::string& name) {
+  auto i = world_.Find(object);
+  if (!i.ok()) return i.status();
+  return world_.GetParam(i.value(), name);
+}
+
+sdk::Status ViewSession::SetParam(const std::string& object, const std::string& name, const sdk::Value& value) {
+  auto i = world_.Find(object);
+  if (!i.ok()) return i.status();
+  sdk::Status ok = world_.SetParam(i.value(), name, value);
+  status_ = ok.ok() ? object + "." + name + " = " + sdk::FormatValue(value) : ok.message();
+  return ok;
+}
+
+sdk::Result<std::vector<double>> ViewSession::ReadProbe(const std::string& object, const std::string& probe) {
+  auto i = world_.Find(object);
+  if (!i.ok()) return i.status();
+  auto v = world_.ReadProbe(i.value(), probe);
+  if (!v.ok()) return v.status();
+  return v.value().data;
+}
+
+bool ViewSession::Pick(const sdk::PickRay& ray) {
+  const auto objects = world_.Objects();
+  for (uint32_t i = 0; i < objects.size(); ++i) {
+    if (objects[i].kind != CHOREO_KIND_ENVIRONMENT) continue;
+    auto* target = world_.ObjectAt(i)->As<sdk::PickTarget>();
+    if (target && target->OnPick(ray)) return true;
+  }
+  return false;
+}
+
+}  // namespace choreo::app
