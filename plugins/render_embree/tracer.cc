@@ -218,7 +218,7 @@ sdk::Status Tracer::Render(const sdk::DrawList& draw, const sdk::Camera& camera,
   const glm::vec3 sky(s_.sky);
   const glm::vec3 sun(s_.sun);
 
-  auto shade = [&](const glm::dvec3& dir_d) -> glm::vec3 {
+  auto shade = [&](const glm::dvec3& dir_d, uint64_t& shadow_rays) -> glm::vec3 {
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
     RTCRayHit rh{};
@@ -270,6 +270,7 @@ sdk::Status Tracer::Render(const sdk::DrawList& draw, const sdk::Camera& camera,
         RTCIntersectContext sctx;
         rtcInitIntersectContext(&sctx);
         rtcOccluded1(frame.scene, &sctx, &shadow);
+        ++shadow_rays;
         if (shadow.tfar < 0.0f) visible = 0.0f;  // Embree marks an occluded ray with tfar = -inf
       }
       light = float(s_.sun_intensity) * ndl * visible;
@@ -283,7 +284,9 @@ sdk::Status Tracer::Render(const sdk::DrawList& draw, const sdk::Camera& camera,
   const int tiles = tiles_x * tiles_y;
   out.rgba.assign(static_cast<size_t>(out.width) * out.height * 4, 255);
   std::atomic<int> next{0};
+  std::atomic<uint64_t> shadow_total{0};
   auto worker = [&] {
+    uint64_t shadow_rays = 0;
     for (int t = next++; t < tiles; t = next++) {
       const int x0 = (t % tiles_x) * kTile, y0 = (t / tiles_x) * kTile;
       for (int y = y0; y < std::min(y0 + kTile, out.height); ++y) {
@@ -297,7 +300,7 @@ sdk::Status Tracer::Render(const sdk::DrawList& draw, const sdk::Camera& camera,
               const double jy = grid_n == 1 ? 0.5 : (sy + Hash01(x, y, s, 1)) / grid_n;
               const double u = (2.0 * (x + jx) / out.width - 1.0) * half_w;
               const double v = (1.0 - 2.0 * (y + jy) / out.height) * half_h;
-              sum += shade(glm::normalize(forward + u * right + v * up));
+              sum += shade(glm::normalize(forward + u * right + v * up), shadow_rays);
             }
           }
           sum /= float(grid_n * grid_n);
@@ -307,6 +310,7 @@ sdk::Status Tracer::Render(const sdk::DrawList& draw, const sdk::Camera& camera,
         }
       }
     }
+    shadow_total += shadow_rays;
   };
   const int threads = s_.threads > 0 ? s_.threads : std::max(1u, std::thread::hardware_concurrency());
   std::vector<std::thread> pool;
@@ -314,6 +318,7 @@ sdk::Status Tracer::Render(const sdk::DrawList& draw, const sdk::Camera& camera,
   worker();
   for (std::thread& th : pool) th.join();
   last_rays_ = static_cast<uint64_t>(out.width) * out.height * grid_n * grid_n;
+  last_shadow_rays_ = shadow_total;
   return sdk::Status::Ok();
 }
 

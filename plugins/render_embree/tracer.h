@@ -33,12 +33,15 @@ class Tracer final : public sdk::Renderer {
 
   /// Primary rays traced by the last Render (samples × pixels), for throughput figures.
   uint64_t last_ray_count() const { return last_rays_; }
+  /// Shadow rays traced by the last Render.
+  uint64_t last_shadow_ray_count() const { return last_shadow_rays_; }
 
  private:
   struct Scene;
   TracerSettings s_;
   void* device_ = nullptr;  // RTCDevice, kept out of this header
   uint64_t last_rays_ = 0;
+  uint64_t last_shadow_rays_ = 0;
 };
 
 }  // namespace choreo::render_embree

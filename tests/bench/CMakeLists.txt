@@ -6,3 +6,22 @@ add_executable(choreo_bench_kernel kernel_bench.cc)
 target_link_libraries(choreo_bench_kernel PRIVATE choreo::core benchmark::benchmark choreo_flags)
 # the benchmark loads these from <build>/plugins at run time, so they must be built with it
 add_dependencies(choreo_bench_kernel choreo_particles choreo_integrators choreo_environments)
+
+# the ray tracer against a bare Embree loop over the same scene
+if(TARGET choreo_render_embree)
+  add_executable(choreo_bench_render render_bench.cc ${PROJECT_SOURCE_DIR}/plugins/render_embree/tracer.cc)
+  target_include_directories(choreo_bench_render PRIVATE ${PROJECT_SOURCE_DIR}/plugins/render_embree)
+  target_link_libraries(choreo_bench_render PRIVATE choreo::core benchmark::benchmark choreo_flags embree
+    Threads::Threads)
+  add_dependencies(choreo_bench_render choreo_particles choreo_integrators choreo_environments)
+endif()
+
+# the geometry service's Embree backend against brute force (both private to the kernel)
+if(CHOREO_WITH_EMBREE)
+  add_executable(choreo_bench_geometry geometry_bench.cc
+    ${PROJECT_SOURCE_DIR}/core/src/embree_geometry.cc ${PROJECT_SOURCE_DIR}/core/src/geometry_service.cc
+    ${PROJECT_SOURCE_DIR}/core/src/shape_queries.cc)
+  target_include_directories(choreo_bench_geometry PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
+  target_compile_definitions(choreo_bench_geometry PRIVATE CHOREO_HAVE_EMBREE=1)
+  target_link_libraries(choreo_bench_geometry PRIVATE choreo::sdk benchmark::benchmark choreo_flags embree)
+endif()
