@@ -67,6 +67,18 @@ struct Owned {
   }
 };
 
+// runs a call into a plugin object; an exception becomes an error naming the object and the call
+template <class F>
+sdk::Status Guarded(const std::string& who, const char* call, F&& fn) {
+  try {
+    return fn();
+  } catch (const std::exception& e) {
+    return sdk::Status::Error(who + ": " + call + " threw: " + e.what());
+  } catch (...) {
+    return sdk::Status::Error(who + ": " + call + " threw an unknown exception");
+  }
+}
+
 }  // namespace
 
 std::string SourceLocation::Prefix() const {
@@ -551,7 +563,12 @@ sdk::Status World::Prepare() {
   }
   ok = w.CreateObjects();
   if (ok.ok()) {
-    w.Layout();
+    ok = Guarded("the scene", "Layout/InitState", [&] {
+      w.Layout();
+      return sdk::Status::Ok();
+    });
+  }
+  if (ok.ok()) {
     for (uint32_t i = 0; i < w.entries.size() && ok.ok(); ++i) {
       Entry& e = w.entries[i];
       w.preparing = i;
@@ -621,7 +638,11 @@ sdk::Status World::Prepare() {
                                      return sdk::Status::Ok();
                                    }});
       }
-      e.owned.object->DescribeInterface(e.iface);
+      ok = Guarded("object " + e.Describe(), "DescribeInterface", [&] {
+        e.owned.object->DescribeInterface(e.iface);
+        return sdk::Status::Ok();
+      });
+      if (!ok.ok()) break;
     }
   }
   if (!ok.ok()) {
@@ -937,7 +958,11 @@ sdk::Result<sdk::ProbeValue> World::ReadProbe(uint32_t index, const std::string&
   for (const sdk::Probe& p : e.iface.probes) {
     if (p.name != probe) continue;
     sdk::ProbeValue out;
-    p.read(impl_->ConstView(e), out);
+    ok = Guarded("object " + e.Describe(), ("probe '" + probe + "'").c_str(), [&] {
+      p.read(impl_->ConstView(e), out);
+      return sdk::Status::Ok();
+    });
+    if (!ok.ok()) return ok;
     return out;
   }
   std::string msg = "object " + e.Describe() + " has no probe '" + probe + "'";
@@ -953,10 +978,24 @@ sdk::Status World::ApplyAction(uint32_t index, const std::string& action,
   Entry& e = impl_->entries.at(index);
   for (const sdk::Action& a : e.iface.actions) {
     if (a.name != action) continue;
-    ok = a.apply(impl_->View(e), args);
-    if (!ok.ok()) return sdk::Status::Error("object " + e.Describe() + ": " + ok.message());
-    e.owned.object->OnRestore(impl_->ConstView(e));
-    return sdk::Status::Ok();
+    // an action edits a copy, so a failing one leaves the state as it was
+    std::vector<double> q(impl_->View(e).q.begin(), impl_->View(e).q.end());
+    std::vector<double> v(impl_->View(e).v.begin(), impl_->View(e).v.end());
+    std::vector<double> aux(impl_->View(e).aux.begin(), impl_->View(e).aux.end());
+    ok = Guarded("object " + e.Describe(), ("action '" + action + "'").c_str(),
+                 [&] { return a.apply(sdk::StateView{q, v, aux}, args); });
+    if (!ok.ok()) {
+      return ok.message().rfind("object ", 0) == 0 ? ok
+                                                     : sdk::Status::Error("object " + e.Describe() + ": " + ok.message());
+    }
+    sdk::StateView state = impl_->View(e);
+    std::copy(q.begin(), q.end(), state.q.begin());
+    std::copy(v.begin(), v.end(), state.v.begin());
+    std::copy(aux.begin(), aux.end(), state.aux.begin());
+    return Guarded("object " + e.Describe(), "OnRestore", [&] {
+      e.owned.object->OnRestore(impl_->ConstView(e));
+      return sdk::Status::Ok();
+    });
   }
   std::string msg = "object " + e.Describe() + " has no action '" + action + "'";
   std::string nearest = NearestName(action, ActionNames(index));
@@ -1012,7 +1051,8 @@ sdk::Status World::SetParam(uint32_t index, const std::string& name, const sdk::
     }
     auto v = ValidateValue(spec, value);
     if (!v.ok()) return sdk::Status::Error("object " + e.Describe() + ": " + v.status().message());
-    sdk::Status ok = e.owned.object->SetLiveParam(name, v.value());
+    sdk::Status ok = Guarded("object " + e.Describe(), "SetLiveParam",
+                             [&] { return e.owned.object->SetLiveParam(name, v.value()); });
     if (!ok.ok()) return sdk::Status::Error("object " + e.Describe() + ": " + ok.message());
     e.params.Set(name, v.value());
     return sdk::Status::Ok();
@@ -1068,7 +1108,13 @@ sdk::Status World::Restore(const std::string& bytes) {
   get(w.aux);
   get(w.cmd);
   w.fault.clear();
-  for (Entry& e : w.entries) e.owned.object->OnRestore(w.ConstView(e));
+  for (Entry& e : w.entries) {
+    ok = Guarded("object " + e.Describe(), "OnRestore", [&] {
+      e.owned.object->OnRestore(w.ConstView(e));
+      return sdk::Status::Ok();
+    });
+    if (!ok.ok()) return ok;
+  }
   return sdk::Status::Ok();
 }
 
@@ -1102,7 +1148,13 @@ void World::StopRecording() { impl_->recorder.reset(); }
 
 void World::BuildDrawList(sdk::DrawList& out) const {
   for (const Entry& e : impl_->entries) {
-    if (e.owned.object) e.owned.object->Draw(impl_->ConstView(e), out);
+    if (!e.owned.object) continue;
+    // a failing Draw leaves that object out of the frame; the log says why
+    sdk::Status ok = Guarded("object " + e.Describe(), "Draw", [&] {
+      e.owned.object->Draw(impl_->ConstView(e), out);
+      return sdk::Status::Ok();
+    });
+    if (!ok.ok()) Log(sdk::LogLevel::kWarning, ok.message());
   }
 }
 
