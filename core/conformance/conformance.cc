@@ -20,6 +20,7 @@
 #include "choreo/sdk/integrator.h"
 #include "choreo/sdk/motion_filter.h"
 #include "choreo/sdk/renderer.h"
+#include "choreo/sdk/viewer.h"
 #include "reference_systems.h"
 
 extern "C" int __lsan_do_recoverable_leak_check() __attribute__((weak));
@@ -145,8 +146,13 @@ std::string CreateDetached(const FactoryInfo& f) {
     image.width = 64;
     image.height = 48;
     sdk::Status ok = static_cast<sdk::Renderer*>(object)->Render(draw, sdk::Camera{}, image);
-    if (!ok.ok()) verdict = "Render of a 64x48 frame failed: " + ok.message();
-    else if (image.rgba.size() != 64u * 48u * 4u) verdict = "Render left the image at the wrong size";
+    // an interactive viewer may need a display to draw at all; it must say so, not crash
+    const bool interactive = object->As<sdk::InteractiveViewer>() != nullptr;
+    if (!ok.ok()) {
+      if (!interactive) verdict = "Render of a 64x48 frame failed: " + ok.message();
+    } else if (image.rgba.size() != 64u * 48u * 4u) {
+      verdict = "Render left the image at the wrong size";
+    }
   } else if (f.factory->kind == CHOREO_KIND_MOTION_FILTER) {
     sdk::Motion motion;
     motion.coordinate_names = {"x", "y"};
