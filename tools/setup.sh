@@ -41,7 +41,7 @@ case "$mode" in
     ctest --preset all
     if [ "${CHOREO_SKIP_ASAN:-0}" != "1" ]; then
       # the kit's 100 create/destroy cycles, leak-checked: only what that needs is built
-      build asan --target choreo_app choreo_integrators choreo_particles choreo_environments faulty
+      build asan --target choreo_app choreo_plugins faulty
       echo "== conformance under AddressSanitizer + LeakSanitizer"
       ctest --test-dir build/asan -L conformance --output-on-failure -j"$jobs"
     fi

@@ -31,6 +31,8 @@ sdk::Status ExplicitEuler::Advance(const sdk::StepContext& ctx, sdk::Simulator& 
   v0_.assign(s.v.begin(), s.v.end());
   for (size_t i = 0; i < s.v.size(); ++i) s.v[i] += a_[i] * dt;
   sim.Integrate(s.q, v0_, dt);
+  // velocity filters (directional friction) act on the new velocity, which moves the next step
+  sim.FilterVelocity(ctx, s.q, s.v);
   return sdk::Status::Ok();
 }
 

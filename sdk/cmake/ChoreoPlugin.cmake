@@ -32,6 +32,7 @@ function(choreo_add_plugin name)
 
   set(target choreo_${name})
   add_library(${target} MODULE ${ARG_SOURCES})
+  set_property(GLOBAL APPEND PROPERTY CHOREO_PLUGIN_TARGETS ${target})
   add_library(choreo::plugin::${name} ALIAS ${target})
   target_link_libraries(${target} PRIVATE choreo::sdk ${ARG_DEPS})
   if(TARGET choreo_flags)

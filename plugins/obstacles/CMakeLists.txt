@@ -1,0 +1,2 @@
+choreo_add_plugin(obstacles
+  SOURCES plugin.cc field.cc field.h)
