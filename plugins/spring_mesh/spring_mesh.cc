@@ -628,6 +628,16 @@ void SpringMesh::DescribeInterface(sdk::Interface& out) {
                           v.shape = {};
                         },
                         false});
+  out.probes.push_back({"outline", "Outline edges tested against obstacles, as node index pairs (E×2).",
+                        [this](sdk::ConstStateView, sdk::ProbeValue& v) {
+                          v.data.clear();
+                          for (const auto& [a, b] : outline_) {
+                            v.data.push_back(a);
+                            v.data.push_back(b);
+                          }
+                          v.shape = {static_cast<int64_t>(outline_.size()), 2};
+                        },
+                        false});
   out.probes.push_back({"stable_dt", "Estimated stability limit of the time step.",
                         [this](sdk::ConstStateView, sdk::ProbeValue& v) {
                           v.data = {dt_estimate_};
