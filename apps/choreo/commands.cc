@@ -34,8 +34,9 @@ const char* kUsage = R"(usage: choreo COMMAND [ARGS]
 
   run SCENE.py [--until T] [--record F] [--every N] [--summary F] [--quiet]
                [--render out.mp4|out.png|out/frames/] [--still F.png] [--size WxH] [--fps N]
-               [--samples N]     run a scene script headless; --render draws it with the
-                                 ray tracer at N frames per simulated second
+               [--samples N] [--speed S]
+                                 run a scene script headless; --render draws it with the
+                                 ray tracer, a video playing S simulated seconds per second
   check SCENE.py                 validate a scene (create its objects) without stepping
   view SCENE.py [--size WxH] [--screenshot F.png] [--frames N]
                                  interactive viewer (the render_gl plugin)
@@ -249,14 +250,16 @@ int RunCommand(const Args& args, bool check_only) {
       if (!v) return Usage("--size needs WIDTHxHEIGHT");
       sdk::Status ok = ParseSize(*v, render.width, render.height);
       if (!ok.ok()) return Usage(ok.message());
-    } else if (a == "--fps" || a == "--samples") {
+    } else if (a == "--fps" || a == "--samples" || a == "--speed") {
       const std::string* v = value(a.c_str());
       double n = 0;
       if (!v || !ParseDouble(*v, n) || n <= 0 || (a == "--samples" && (n != std::floor(n) || n > 1024))) {
-        return Usage(a + (a == "--fps" ? " needs frames per second > 0" : " needs a whole number of samples, 1 to 1024"));
+        return Usage(a + (a == "--samples" ? " needs a whole number of samples, 1 to 1024" : " needs a number > 0"));
       }
       if (a == "--fps") {
         render.fps = n;
+      } else if (a == "--speed") {
+        render.speed = n;
       } else {
         render.samples = static_cast<int>(n);
       }

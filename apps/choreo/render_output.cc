@@ -167,6 +167,9 @@ sdk::Result<std::unique_ptr<RenderOutput>> RenderOutput::Create(const RenderOpti
   if (!(options.fps > 0.0 && options.fps <= 1000.0)) {
     return sdk::Status::Error("--fps " + std::to_string(options.fps) + " is out of range (0, 1000]");
   }
+  if (!(options.speed > 0.0 && options.speed <= 1e6)) {
+    return sdk::Status::Error("--speed " + std::to_string(options.speed) + " is out of range (0, 1e6]");
+  }
   auto factory = core::PluginRegistry::Global().Find(options.renderer);
   if (!factory.ok()) {
     return sdk::Status::Error("--render needs the renderer '" + options.renderer + "': " +
@@ -192,7 +195,8 @@ RenderOutput::~RenderOutput() { (void)Finish(); }
 
 void RenderOutput::Attach(core::World& world) {
   world_ = &world;
-  world.SetFrameCallback(1.0 / options_.fps, [this](core::World& w) { return Frame(w); });
+  // one frame per speed/fps simulated seconds, so the video plays `speed` times real time
+  world.SetFrameCallback(options_.speed / options_.fps, [this](core::World& w) { return Frame(w); });
 }
 
 sdk::Camera RenderOutput::CameraFor(core::World& world, const sdk::DrawList& draw) {
@@ -213,6 +217,22 @@ sdk::Camera RenderOutput::CameraFor(core::World& world, const sdk::DrawList& dra
       }
     }
     if (lo.x > hi.x) lo = hi = glm::dvec3(0.0);
+    // a creature in a large field: frame the first simulator, with room around it
+    for (uint32_t i = 0; i < world.Objects().size(); ++i) {
+      if (world.Objects()[i].kind != CHOREO_KIND_SIMULATOR) continue;
+      auto pts = world.ReadProbe(i, "positions");
+      if (!pts.ok() || pts.value().data.empty()) break;
+      glm::dvec3 slo(1e300), shi(-1e300);
+      for (size_t k = 0; k + 2 < pts.value().data.size(); k += 3) {
+        const glm::dvec3 p(pts.value().data[k], pts.value().data[k + 1], pts.value().data[k + 2]);
+        slo = glm::min(slo, p);
+        shi = glm::max(shi, p);
+      }
+      const glm::dvec3 margin(0.4 * glm::length(shi - slo));
+      lo = glm::max(lo, slo - margin);
+      hi = glm::min(hi, shi + margin);
+      break;
+    }
     const glm::dvec3 centre = 0.5 * (lo + hi);
     const double radius = std::max(0.5, 0.5 * glm::length(hi - lo));
     camera_.vertical_fov = view.vertical_fov;
@@ -248,6 +268,11 @@ sdk::Status RenderOutput::Draw(core::World& world) {
 }
 
 sdk::Status RenderOutput::Frame(core::World& world) {
+  // a still shows only the end of the run, drawn in Finish
+  if (kind_ == Kind::kStill) {
+    ++frames_;
+    return sdk::Status::Ok();
+  }
   sdk::Status ok = Draw(world);
   if (!ok.ok()) return ok;
   if (kind_ == Kind::kVideo) {

@@ -17,7 +17,8 @@ struct RenderOptions {
   std::string still;         ///< optional: also write the last frame here (PNG)
   int width = 960;
   int height = 540;
-  double fps = 30.0;
+  double fps = 30.0;          ///< video frames per second of playback
+  double speed = 1.0;        ///< simulated seconds per second of playback
   int samples = 4;           ///< anti-aliasing samples per pixel
   std::string renderer = "choreo.render_embree.tracer";
 };

@@ -8,7 +8,7 @@ constexpr sdk::ParamSpec kGroundParams[] = {
     sdk::Vec3("normal", "1", "(0, 0, 1)", {-1, 1}, "Upward normal of the plane (normalised)."),
     sdk::Real("friction", "1", 0.8, {0.0, 100.0}, "Coulomb friction coefficient."),
     sdk::Real("restitution", "1", 0.0, {0.0, 1.0}, "Normal restitution (0: inelastic)."),
-    sdk::Real("extent", "m", 20.0, {1e-3, 1e6}, "Side of the square drawn for the plane."),
+    sdk::Real("extent", "m", 400.0, {1e-3, 1e6}, "Side of the square drawn for the plane."),
 };
 }  // namespace choreo::environments
 

@@ -118,6 +118,7 @@ void SpringMesh::Build() {
   muscles_.clear();
   outline_.clear();
   footprints_.clear();
+  skin_.clear();
   auto add = [&](int a, int b) {
     springs_.push_back({a, b, glm::length(local[b] - local[a])});
     return static_cast<int>(springs_.size()) - 1;
@@ -136,6 +137,11 @@ void SpringMesh::Build() {
       local[R(i)] = {-(i + 0.5) * g, -0.5 * h, 0.0};
       local[D(i)] = {-(i + 0.5) * g, 0.0, z};
       ventral_[D(i)] = 0;
+      // the four slanted faces of the segment's pyramid, for drawing
+      skin_.push_back({D(i), J(i), L(i)});
+      skin_.push_back({D(i), L(i), J(i + 1)});
+      skin_.push_back({D(i), J(i + 1), R(i)});
+      skin_.push_back({D(i), R(i), J(i)});
     }
     // ten springs per segment: spine, rib, four base edges, four slant edges
     for (int i = 0; i < n; ++i) {
@@ -663,6 +669,14 @@ sdk::Status SpringMesh::SetLiveParam(std::string_view name, const sdk::Value& va
 
 void SpringMesh::Draw(sdk::ConstStateView state, sdk::DrawList& out) const {
   const double r = 0.08 * s_.width;
+  if (!skin_.empty()) {
+    std::vector<glm::dvec3> triangles;
+    triangles.reserve(3 * skin_.size());
+    for (const auto& t : skin_) {
+      for (int k : t) triangles.push_back(At(state.q, k));
+    }
+    out.Mesh(std::move(triangles), sdk::Color(0.42, 0.62, 0.25, 1));
+  }
   for (int i = 0; i < node_count(); ++i) {
     out.Sphere(At(state.q, i), r,
                ventral_[i] ? sdk::Color(0.35, 0.55, 0.2, 1) : sdk::Color(0.6, 0.75, 0.3, 1));

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstdint>
+#include <array>
 #include <vector>
 
 #include "choreo/sdk/simulator.h"
@@ -133,6 +134,7 @@ class SpringMesh : public sdk::Simulator {
   std::vector<char> ventral_;
   std::vector<MuscleGroup> muscles_;
   std::vector<std::pair<int, int>> outline_;
+  std::vector<std::array<int, 3>> skin_;  // triangles drawn over the cage (pyramid faces)
   std::vector<std::array<int, 4>> footprints_;  ///< ground quadrilateral of each segment
   double dt_estimate_ = 0.0;
 

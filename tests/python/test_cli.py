@@ -23,16 +23,17 @@ class CliTest(TempDirMixin, unittest.TestCase):
         rec = os.path.join(self.tmp, "showcase.chrec")
         summary = os.path.join(self.tmp, "summary.json")
         r = run_choreo("run", os.path.join(SOURCE_DIR, "scenes", "showcase.py"), "--record", rec,
-                       "--every", "20", "--summary", summary)
+                       "--every", "100", "--summary", summary)
         self.assertEqual(r.returncode, 0, r.stderr)
-        self.assertIn("mid-span sag", r.stdout)
+        self.assertIn("closest head-target distance", r.stdout)
         data = choreo.load(rec)
-        self.assertEqual(len(data["time"]), 2000 // 20 + 1)
+        self.assertEqual(len(data["time"]), 13333 // 100 + 1)
+        self.assertEqual(data["snake"]["positions"].shape[1:], (61, 3))
         with open(summary) as f:
             s = json.load(f)
         names = [o["name"] for o in s["worlds"][0]["objects"]]
-        self.assertEqual(names, ["ground", "bridge", "rope"])
-        self.assertEqual(s["worlds"][0]["steps"], 2000)
+        self.assertEqual(names, ["ground", "snake", "field", "wave"])
+        self.assertEqual(s["worlds"][0]["steps"], 13333)
         # piped output carries no progress line
         self.assertNotIn("steps/s", r.stderr)
 
