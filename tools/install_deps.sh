@@ -8,6 +8,7 @@ packages=(
   libglm-dev libeigen3-dev pybind11-dev python3-dev python3-numpy
   libgtest-dev libgmock-dev libbenchmark-dev libpng-dev
   libembree-dev ffmpeg
+  libglfw3-dev libimgui-dev libstb-dev libgl-dev libegl-dev xvfb xauth libgl1-mesa-dri xdotool
 )
 
 missing=()

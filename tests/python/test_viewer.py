@@ -1,0 +1,328 @@
+"""The interactive viewer (`choreo view`) on a virtual X server: Xvfb, with Mesa's llvmpipe for
+OpenGL 3.3. Keys and mouse input are synthesised with xdotool while the window runs, and the
+viewer's log (CHOREO_VIEWER_LOG, one line per drawn frame) tells what happened: Space pauses the
+playback, Right steps once, Left and Home scrub back and restore earlier states exactly (the centre
+of mass printed with 17 digits matches the one logged when that frame was first shown), S writes a
+screenshot that shows the scene, Escape closes the window; drags orbit and pan, the wheel zooms and
+a click picks, but not over a panel; a faulting world pauses on its last good frame; --frames
+closes the window by itself. Skipped where Xvfb or xdotool is missing, or where the viewer plugin
+was not built."""
+
+import os
+import select
+import shutil
+import subprocess
+import sys
+import time
+import unittest
+import warnings
+
+import numpy as np
+
+from helpers import BUILD_DIR, CHOREO, SOURCE_DIR, TempDirMixin
+
+sys.path.insert(0, os.path.join(SOURCE_DIR, "tests", "golden"))
+from run_image import read_png  # noqa: E402  (the repository's pure-Python PNG reader)
+
+SHOWCASE = os.path.join(SOURCE_DIR, "scenes", "showcase.py")
+HAVE_TOOLS = bool(shutil.which("Xvfb") and shutil.which("xdotool"))
+VIEWER_BUILT = not BUILD_DIR or os.path.exists(os.path.join(BUILD_DIR, "plugins", "render_gl.so"))
+WAIT = 45.0  # s for one expected change in the log; software OpenGL on a busy machine is slow
+
+# stiff springs and a large step: the world blows up within a few steps
+EXPLODING = """import choreo
+world = choreo.World(dt=0.01)
+world.add("choreo.particles.spring_chain", name="chain", masses=5, stiffness=1e12)
+world.run(until=1.0)
+"""
+
+
+def parse_log(path):
+    """The log's complete lines as dicts of strings ("frame", "playing", "current", "com", ...)."""
+    if not os.path.exists(path):
+        return []
+    with open(path) as f:
+        text = f.read()
+    lines = text.split("\n")[:-1]  # the last piece may be a line still being written
+    return [dict(field.split("=", 1) for field in line.split()) for line in lines if line]
+
+
+def vector(text):
+    return np.array([float(v) for v in text.split(",")])
+
+
+def camera(line):
+    """(eye, target, picks offered so far) of one log line."""
+    return vector(line["eye"]), vector(line["target"]), int(line["picks"])
+
+
+class VirtualDisplay:
+    """An Xvfb server on a display number it picks itself (-displayfd), so parallel runs never
+    collide."""
+
+    def __init__(self):
+        read_end, write_end = os.pipe()
+        self.process = subprocess.Popen(
+            ["Xvfb", "-displayfd", str(write_end), "-screen", "0", "1280x1024x24",
+             "-nolisten", "tcp"],
+            pass_fds=(write_end,), stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+        os.close(write_end)
+        number = b""
+        deadline = time.monotonic() + 30
+        while not number.endswith(b"\n") and time.monotonic() < deadline:
+            ready, _, _ = select.select([read_end], [], [], 0.5)
+            if ready:
+                chunk = os.read(read_end, 16)
+                if not chunk:
+                    break
+                number += chunk
+        os.close(read_end)
+        if not number.strip().isdigit():
+            errors = self.close()
+            raise RuntimeError("Xvfb did not start: " + errors)
+        self.display = ":" + number.decode().strip()
+
+    def close(self):
+        """Stops the server; returns what it wrote to stderr."""
+        if self.process.poll() is None:
+            self.process.terminate()
+        try:
+            errors = self.process.communicate(timeout=10)[1]
+        except subprocess.TimeoutExpired:
+            self.process.kill()
+            errors = self.process.communicate()[1]
+        return (errors or b"").decode(errors="replace")
+
+
+@unittest.skipUnless(HAVE_TOOLS, "needs Xvfb and xdotool")
+@unittest.skipUnless(VIEWER_BUILT, "the render_gl plugin was not built (CHOREO_WITH_GLFW=OFF)")
+class ViewerTest(TempDirMixin, unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.xvfb = VirtualDisplay()
+        cls.addClassCleanup(cls.xvfb.close)
+
+    def setUp(self):
+        super().setUp()
+        self.log = os.path.join(self.tmp, "viewer.log")
+        self.stderr_path = os.path.join(self.tmp, "stderr.txt")
+        self.proc = None
+
+    def tearDown(self):
+        # never leave a window behind, whatever failed
+        if self.proc and self.proc.poll() is None:
+            self.proc.kill()
+            self.proc.wait()
+        super().tearDown()
+
+    # ---- running the viewer and talking to it ----
+
+    def start(self, *args, scene=SHOWCASE, size="640x360"):
+        env = dict(os.environ)
+        env.pop("CHOREO_PLUGIN_PATH", None)
+        env.pop("WAYLAND_DISPLAY", None)
+        env.update(DISPLAY=self.xvfb.display, LIBGL_ALWAYS_SOFTWARE="1",
+                   CHOREO_VIEWER_LOG=self.log)
+        stdout = open(os.path.join(self.tmp, "stdout.txt"), "w")
+        stderr = open(self.stderr_path, "w")
+        self.addCleanup(stdout.close)
+        self.addCleanup(stderr.close)
+        self.proc = subprocess.Popen([CHOREO, "view", scene, "--size", size, *args], env=env,
+                                     stdout=stdout, stderr=stderr, stdin=subprocess.DEVNULL)
+
+    def stderr_text(self):
+        with open(self.stderr_path) as f:
+            return f.read()
+
+    def diagnostics(self):
+        lines = parse_log(self.log)[-8:]
+        tail = "\n".join(" ".join(f"{k}={v}" for k, v in x.items()) for x in lines)
+        return f"\nstderr:\n{self.stderr_text()}\nlog tail:\n{tail}"
+
+    def wait_for(self, what, predicate):
+        """Polls the log until predicate(lines) holds; fails, with the log and stderr, when the
+        viewer exits or WAIT seconds pass first."""
+        deadline = time.monotonic() + WAIT
+        while time.monotonic() < deadline:
+            lines = parse_log(self.log)
+            if lines and predicate(lines):
+                return lines
+            if self.proc.poll() is not None:
+                self.fail(f"the viewer exited ({self.proc.returncode}) before {what}"
+                          + self.diagnostics())
+            time.sleep(0.05)
+        self.fail(f"timed out waiting for {what}" + self.diagnostics())
+
+    def wait_frames(self, n):
+        """The log after n more drawn frames (so ImGui has seen where the pointer is)."""
+        seen = len(parse_log(self.log))
+        return self.wait_for(f"{n} more frames", lambda lines: len(lines) >= seen + n)
+
+    def xdotool(self, *args):
+        r = subprocess.run(["xdotool", *args], env=dict(os.environ, DISPLAY=self.xvfb.display),
+                           capture_output=True, text=True, timeout=30)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        return r.stdout
+
+    def key(self, name):
+        # the window's title starts with "choreo view"; --sync waits until it is mapped
+        self.xdotool("search", "--sync", "--name", "^choreo view", "key", name)
+
+    def drag(self, button, *steps):
+        """Presses `button` where the pointer is, moves it by each (dx, dy) and releases it."""
+        moves = [a for dx, dy in steps for a in ("mousemove_relative", "--", str(dx), str(dy))]
+        self.xdotool("mousedown", button, *moves, "mouseup", button)
+
+    # ---- the tests ----
+
+    def test_keys_pause_step_scrub_screenshot_and_quit(self):
+        shot = os.path.join(self.tmp, "shot.png")
+        self.start("--frames", "5000", "--screenshot", shot)
+        # it starts playing: the shown frame advances
+        lines = self.wait_for("five playing frames",
+                              lambda l: sum(x["playing"] == "1" for x in l) >= 5)
+        first = lines[0]
+        self.assertEqual(first["current"], "0")
+        currents = [int(x["current"]) for x in lines if x["playing"] == "1"]
+        self.assertEqual(currents, sorted(currents))
+        self.assertGreater(currents[-1], currents[0])
+
+        # Space pauses: playing goes 1 → 0 and the shown frame stops advancing
+        self.key("space")
+        lines = self.wait_for("five paused frames",
+                              lambda l: sum(x["playing"] == "0" for x in l) >= 5)
+        states = [x["playing"] for x in lines]
+        pause_at = states.index("0")
+        self.assertGreater(pause_at, 0)
+        self.assertEqual(set(states[pause_at:]), {"0"}, "it started playing again")
+        paused = lines[pause_at:]
+        self.assertEqual({x["current"] for x in paused}, {paused[0]["current"]})
+        self.assertEqual({x["count"] for x in paused}, {paused[0]["count"]})
+        held = int(paused[0]["current"])
+        self.assertGreater(held, 0)
+        shown_first = {}  # frame → the com logged the first time that frame was shown
+        for x in lines:
+            shown_first.setdefault(int(x["current"]), x["com"])
+
+        # Right steps once while paused: a new newest frame
+        self.key("Right")
+        lines = self.wait_for("the single step", lambda l: int(l[-1]["current"]) == held + 1)
+        self.assertEqual(lines[-1]["playing"], "0")
+        self.assertEqual(int(lines[-1]["count"]), held + 2)
+        stepped_com = lines[-1]["com"]
+
+        # Left goes back one frame and restores it exactly
+        self.key("Left")
+        lines = self.wait_for("the step back", lambda l: int(l[-1]["current"]) == held)
+        self.assertEqual(lines[-1]["com"], shown_first[held])
+        self.assertNotEqual(lines[-1]["com"], stepped_com)
+
+        # Home scrubs to frame 0: the initial state, to the last printed digit
+        self.key("Home")
+        lines = self.wait_for("the scrub to frame 0", lambda l: l[-1]["current"] == "0")
+        last = lines[-1]
+        self.assertEqual(last["com"], first["com"])
+        self.assertEqual(last["time"], first["time"])
+        self.assertEqual(int(last["count"]), held + 2, "scrubbing must keep the timeline")
+
+        # S writes the screenshot; Escape closes the window cleanly
+        self.key("s")
+        deadline = time.monotonic() + WAIT
+        while not os.path.exists(shot) and time.monotonic() < deadline and self.proc.poll() is None:
+            time.sleep(0.05)
+        self.key("Escape")
+        self.assertEqual(self.proc.wait(timeout=WAIT), 0, self.diagnostics())
+        self.assertIn("wrote " + shot, self.stderr_text())
+        self.assertLess(int(parse_log(self.log)[-1]["frame"]), 5000, "Escape did not close it")
+
+        # the screenshot shows a scene, not a blank or single-colour window
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", ResourceWarning)  # read_png leaves its file to the GC
+            image = read_png(shot)
+        self.assertEqual(image.shape[:2], (360, 640))
+        rgb = image[..., :3].reshape(-1, 3)
+        self.assertGreater(float(rgb.astype(np.float64).std()), 10.0)
+        self.assertGreater(len(np.unique(rgb, axis=0)), 1)
+
+    def test_mouse_orbits_zooms_pans_and_picks_outside_the_panels(self):
+        self.start("--frames", "5000", size="1024x600")
+        self.wait_for("three frames", lambda l: len(l) >= 3)
+        window = self.xdotool("search", "--sync", "--name", "^choreo view").split()[0]
+        eye0, target0, picks0 = camera(self.wait_frames(1)[-1])
+        free = ("530", "450")  # between the playback panel (left) and the objects panel (right)
+
+        # a left drag orbits about the target: same target, same distance, same height
+        self.xdotool("mousemove", "--window", window, *free)
+        self.wait_frames(2)
+        self.drag("1", (20, 0), (20, 0), (20, 0))
+        lines = self.wait_for("the orbit", lambda l: camera(l[-1])[0].tolist() != eye0.tolist())
+        eye1, target1, picks1 = camera(lines[-1])
+        np.testing.assert_array_equal(target1, target0)
+        self.assertAlmostEqual(np.linalg.norm(eye1 - target1), np.linalg.norm(eye0 - target0),
+                               places=9)
+        self.assertAlmostEqual(eye1[2], eye0[2], places=9)
+        self.assertEqual(picks1, picks0, "a drag is not a pick")
+
+        # the wheel zooms towards the target
+        self.xdotool("click", "4")
+        lines = self.wait_for("the zoom", lambda l: camera(l[-1])[0].tolist() != eye1.tolist())
+        eye2, target2, _ = camera(lines[-1])
+        self.assertAlmostEqual(np.linalg.norm(eye2 - target2),
+                               0.85 * np.linalg.norm(eye1 - target1), places=9)
+
+        # a right drag pans: eye and target move together
+        self.xdotool("mousemove", "--window", window, *free)
+        self.wait_frames(2)
+        self.drag("3", (0, 20), (0, 20))
+        lines = self.wait_for("the pan", lambda l: camera(l[-1])[1].tolist() != target2.tolist())
+        eye3, target3, _ = camera(lines[-1])
+        np.testing.assert_allclose(eye3 - target3, eye2 - target2, rtol=0, atol=1e-9)
+
+        # a click without a drag offers a pick and leaves the camera alone
+        self.xdotool("click", "1")
+        lines = self.wait_for("the pick", lambda l: camera(l[-1])[2] == picks0 + 1)
+        np.testing.assert_array_equal(camera(lines[-1])[0], eye3)
+
+        # over a panel, the mouse belongs to the panel
+        self.xdotool("mousemove", "--window", window, "200", "120")
+        self.wait_frames(2)
+        self.drag("1", (30, 0), (30, 0))
+        self.xdotool("click", "4")
+        eye4, target4, picks4 = camera(self.wait_frames(3)[-1])
+        np.testing.assert_array_equal(eye4, eye3)
+        np.testing.assert_array_equal(target4, target3)
+        self.assertEqual(picks4, picks0 + 1)
+        self.key("Escape")
+        self.assertEqual(self.proc.wait(timeout=WAIT), 0, self.diagnostics())
+
+    def test_a_fault_pauses_on_the_last_good_frame(self):
+        scene = os.path.join(self.tmp, "exploding.py")
+        with open(scene, "w") as f:
+            f.write(EXPLODING)
+        self.start("--frames", "12", scene=scene)
+        self.assertEqual(self.proc.wait(timeout=WAIT), 0, self.diagnostics())
+        lines = parse_log(self.log)
+        self.assertEqual(len(lines), 12)
+        states = [x["playing"] for x in lines]
+        self.assertEqual(states[0], "1")
+        pause_at = states.index("0")
+        self.assertEqual(set(states[pause_at:]), {"0"})
+        # the picture is a kept frame: its time and state are the ones logged when it was shown
+        paused = lines[pause_at:]
+        self.assertEqual(len({(x["current"], x["count"], x["time"], x["com"]) for x in paused}), 1)
+        shown = {x["current"]: (x["time"], x["com"]) for x in reversed(lines[:pause_at])}
+        self.assertEqual((paused[0]["time"], paused[0]["com"]), shown[paused[0]["current"]])
+        self.assertEqual(int(paused[0]["current"]), int(paused[0]["count"]) - 1)
+
+    def test_frames_closes_the_window_by_itself(self):
+        self.start("--frames", "4")
+        self.assertEqual(self.proc.wait(timeout=WAIT), 0, self.diagnostics())
+        lines = parse_log(self.log)
+        self.assertEqual([x["frame"] for x in lines], ["1", "2", "3", "4"])
+        # playing from the start: each drawn frame shows the next world frame
+        self.assertEqual([x["current"] for x in lines], ["0", "1", "2", "3"])
+        self.assertEqual({x["playing"] for x in lines}, {"1"})
+
+
+if __name__ == "__main__":
+    unittest.main()
