@@ -1,4 +1,4 @@
-// Worker threads for stepping independent simulators in parallel.
+// Worker threads for stepping independent simulators and controllers in parallel.
 #include "thread_pool.h"
 
 namespace choreo::core {
@@ -17,32 +17,30 @@ ThreadPool::~ThreadPool() {
 }
 
 // takes indices until none are left
-void ThreadPool::RunShare() {
-  while (true) {
-    size_t i;
-    const std::function<void(size_t)>* job;
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      if (next_ >= job_size_) return;
-      i = next_++;
-      job = job_;
-    }
-    (*job)(i);
-    std::lock_guard<std::mutex> lock(mutex_);
-    if (++finished_ == job_size_) done_.notify_all();
-  }
+void ThreadPool::RunShare(Job& job) {
+  for (size_t i = job.next.fetch_add(1); i < job.size; i = job.next.fetch_add(1)) (*job.fn)(i);
 }
 
 void ThreadPool::WorkerLoop() {
   uint64_t seen = 0;
   while (true) {
+    // steps come back to back: spin briefly before sleeping, since waking a sleeping thread costs
+    // a large share of a short phase on virtual machines
+    for (int spin = 0; spin < 20000 && generation_.load(std::memory_order_acquire) == seen; ++spin) {
+      std::this_thread::yield();
+    }
+    Job* job;
     {
       std::unique_lock<std::mutex> lock(mutex_);
-      wake_.wait(lock, [&] { return stop_ || generation_ != seen; });
+      wake_.wait(lock, [&] { return stop_ || (generation_ != seen && job_); });
       if (stop_) return;
       seen = generation_;
+      job = job_;
+      ++holders_;
     }
-    RunShare();
+    RunShare(*job);
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (--holders_ == 0) done_.notify_all();
   }
 }
 
@@ -51,20 +49,18 @@ void ThreadPool::ParallelFor(size_t n, const std::function<void(size_t)>& fn) {
     for (size_t i = 0; i < n; ++i) fn(i);
     return;
   }
+  Job job{&fn, n};
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    job_ = &fn;
-    job_size_ = n;
-    next_ = 0;
-    finished_ = 0;
+    job_ = &job;
     ++generation_;
   }
   wake_.notify_all();
-  RunShare();
+  RunShare(job);
+  // every index is claimed; wait until each worker that picked the job up has finished its part
   std::unique_lock<std::mutex> lock(mutex_);
-  done_.wait(lock, [&] { return finished_ == job_size_; });
   job_ = nullptr;
-  job_size_ = 0;
+  done_.wait(lock, [&] { return holders_ == 0; });
 }
 
 }  // namespace choreo::core

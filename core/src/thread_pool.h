@@ -2,6 +2,7 @@
 // depend on the thread count or on scheduling.
 #pragma once
 
+#include <atomic>
 #include <condition_variable>
 #include <functional>
 #include <mutex>
@@ -24,18 +25,22 @@ class ThreadPool {
   int threads() const { return static_cast<int>(workers_.size()) + 1; }
 
  private:
+  // one ParallelFor call; lives on the caller's stack until every worker has let go of it
+  struct Job {
+    const std::function<void(size_t)>* fn;
+    size_t size;
+    std::atomic<size_t> next{0};  // indices are claimed without the lock
+  };
   void WorkerLoop();
-  void RunShare();
+  static void RunShare(Job& job);
 
   std::vector<std::thread> workers_;
   std::mutex mutex_;
   std::condition_variable wake_;
   std::condition_variable done_;
-  const std::function<void(size_t)>* job_ = nullptr;
-  size_t job_size_ = 0;
-  size_t next_ = 0;
-  size_t finished_ = 0;
-  uint64_t generation_ = 0;
+  Job* job_ = nullptr;   // the current job, or nullptr between jobs
+  int holders_ = 0;      // workers inside the current job
+  std::atomic<uint64_t> generation_{0};  // read without the lock while spinning
   bool stop_ = false;
 };
 

@@ -127,6 +127,7 @@ struct Entry {
   std::vector<size_t> slot_offsets;
   std::vector<std::string> slot_writers;
   sdk::Interface iface;
+  std::vector<uint32_t> bound_simulators;  // simulators whose slots this object bound (controllers)
 
   ChoreoKind kind() const { return info->factory->kind; }
   sdk::Simulator* simulator() const { return static_cast<sdk::Simulator*>(owned.object); }
@@ -152,6 +153,7 @@ struct World::Impl : public sdk::PrepareContext, public sdk::WorldAccess {
   std::vector<double> record_buffer;
   std::vector<std::string> warnings;
   std::vector<uint32_t> simulators, controllers, environments;
+  bool controllers_independent = false;  // no two controllers write the same simulator's slots
   World::FrameFn frame_fn;
   double frame_interval = 0.0;
   double next_frame_time = 0.0;
@@ -216,6 +218,7 @@ struct World::Impl : public sdk::PrepareContext, public sdk::WorldAccess {
                                   "' and is not additive; give each controller its own target");
       }
       e.slot_writers[s] = writer;
+      entries[preparing].bound_simulators.push_back(index);
       return sdk::CommandBinding{index, static_cast<int32_t>(e.slot_offsets[s]), e.slots[s].size};
     }
     return sdk::Status::Error("simulator " + e.Describe() + " has no command slot '" +
@@ -650,6 +653,12 @@ sdk::Status World::Prepare() {
     return ok;
   }
   w.step_errors.assign(w.entries.size(), "");
+  std::set<uint32_t> written;
+  w.controllers_independent = true;
+  for (uint32_t i : w.controllers) {
+    std::set<uint32_t> mine(w.entries[i].bound_simulators.begin(), w.entries[i].bound_simulators.end());
+    for (uint32_t sim : mine) w.controllers_independent &= written.insert(sim).second;
+  }
   w.prepared = true;
   return sdk::Status::Ok();
 }
@@ -729,16 +738,26 @@ sdk::Status World::Impl::StepOnce() {
       }
     }
   }
-  for (uint32_t i : controllers) {
-    Entry& e = entries[i];
+  // controllers that write disjoint simulators run in parallel: each reads the state (not written
+  // in this phase) and writes only its own bound slots, so the result does not depend on order
+  auto compute = [&](size_t k) {
+    Entry& e = entries[controllers[k]];
     sdk::StepContext ctx = base;
     ctx.host = e.host.get();
     try {
       static_cast<sdk::Controller*>(e.owned.object)->Compute(ctx, View(e));
     } catch (const std::exception& ex) {
-      return sdk::Status::Error("controller " + e.Describe() + ": Compute threw at step " +
-                                std::to_string(step) + ": " + ex.what());
+      step_errors[controllers[k]] = "controller " + e.Describe() + ": Compute threw at step " +
+                                    std::to_string(step) + ": " + ex.what();
     }
+  };
+  if (controllers_independent) {
+    pool->ParallelFor(controllers.size(), compute);
+  } else {
+    for (size_t k = 0; k < controllers.size(); ++k) compute(k);
+  }
+  for (uint32_t i : controllers) {
+    if (!step_errors[i].empty()) return sdk::Status::Error(step_errors[i]);
   }
   // 3. simulators advance, independently, then project
   pool->ParallelFor(simulators.size(), [&](size_t k) {

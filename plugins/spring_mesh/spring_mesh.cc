@@ -459,23 +459,31 @@ void SpringMesh::Project(const sdk::StepContext& ctx, sdk::ConstStateView before
   }
   int touched = 0;
   if (s_.obstacles && have_before) {
-    RefreshObstacles();
+    GatherObstacles(before, after);
     touched = ResolveObstacles(ctx, before, after);
   }
   if (!after.aux.empty()) after.aux[0] = touched;
 }
 
-void SpringMesh::RefreshObstacles() {
-  const uint64_t version = host_ ? host_->Geometry().Version() : 0;
-  if (version == circles_version_) return;
+// the cylinders near the body this step: one overlap query of the geometry service around the
+// ground-plane box swept by the nodes, so the cost does not grow with the size of the field
+void SpringMesh::GatherObstacles(sdk::ConstStateView before, sdk::ConstStateView after) {
   circles_ = s_.extra_obstacles;
-  if (host_) {
-    host_->Geometry().ForEach([&](sdk::ShapeId, const sdk::Shape& shape) {
-      if (shape.type != sdk::ShapeType::kCylinder || std::fabs(shape.axis.z) < 0.999) return;
-      circles_.push_back({shape.position, shape.radius});
-    });
+  if (!host_) return;
+  glm::dvec2 lo(1e300), hi(-1e300);
+  for (int i = 0; i < node_count(); ++i) {
+    for (const auto* q : {&before.q, &after.q}) {
+      const glm::dvec2 p((*q)[3 * i], (*q)[3 * i + 1]);
+      lo = glm::min(lo, p);
+      hi = glm::max(hi, p);
+    }
   }
-  circles_version_ = version;
+  const glm::dvec2 centre = 0.5 * (lo + hi);
+  const double radius = 0.5 * glm::length(hi - lo) + 1e-6;
+  host_->Geometry().OverlapSphere(glm::dvec3(centre, 0.0), radius, [&](sdk::ShapeId, const sdk::Shape& shape) {
+    if (shape.type != sdk::ShapeType::kCylinder || std::fabs(shape.axis.z) < 0.999) return;
+    circles_.push_back({shape.position, shape.radius});
+  });
 }
 
 int SpringMesh::ResolveObstacles(const sdk::StepContext& ctx, sdk::ConstStateView before,

@@ -119,7 +119,7 @@ class SpringMesh : public sdk::Simulator {
   void Build();
   double EstimateStableDt() const;
   void CheckTimeStep(double dt);
-  void RefreshObstacles();
+  void GatherObstacles(sdk::ConstStateView before, sdk::ConstStateView after);
   double RestOf(std::span<const double> commands, int spring) const {
     const double c = commands.empty() ? 0.0 : commands[spring];
     return c > 0.0 ? c : springs_[spring].natural;
@@ -140,7 +140,6 @@ class SpringMesh : public sdk::Simulator {
 
   // caches: rebuilt from the geometry service, or per-step scratch that never outlives a call
   std::vector<Circle> circles_;
-  uint64_t circles_version_ = ~0ull;
   std::vector<glm::dvec3> seg_spine_, node_spine_;
   std::vector<char> flagged_;
   std::vector<ContactRecord> records_;

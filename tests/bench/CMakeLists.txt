@@ -25,3 +25,10 @@ if(CHOREO_WITH_EMBREE)
   target_compile_definitions(choreo_bench_geometry PRIVATE CHOREO_HAVE_EMBREE=1)
   target_link_libraries(choreo_bench_geometry PRIVATE choreo::sdk benchmark::benchmark choreo_flags embree)
 endif()
+
+# spring-mesh snakes: many in one world on 1 and 2 threads, and one in small and huge peg fields
+if(TARGET choreo_spring_mesh AND TARGET choreo_obstacles)
+  add_executable(choreo_bench_snake snake_bench.cc)
+  target_link_libraries(choreo_bench_snake PRIVATE choreo::core benchmark::benchmark choreo_flags)
+  add_dependencies(choreo_bench_snake choreo_spring_mesh choreo_obstacles choreo_integrators choreo_environments)
+endif()
