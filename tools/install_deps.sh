@@ -9,6 +9,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev libpng-dev
   libembree-dev ffmpeg
   libglfw3-dev libimgui-dev libstb-dev libgl-dev libegl-dev xvfb xauth libgl1-mesa-dri xdotool
+  python3-matplotlib
 )
 
 missing=()

@@ -30,7 +30,7 @@ case "$mode" in
     echo "== run scenes/showcase.py"
     build/release/bin/choreo run scenes/showcase.py --record out/showcase.chrec --every 10 \
       --summary out/showcase_summary.json --render out/showcase.mp4 --still out/showcase.png \
-      --size 1280x720
+      --size 1280x720 --fps 24 --speed 8
     echo "== outputs"
     ls -l out/showcase.chrec out/showcase_summary.json out/showcase.mp4 out/showcase.png
     ;;
