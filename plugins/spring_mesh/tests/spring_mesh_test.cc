@@ -676,5 +676,365 @@ TEST(PassiveRelaxation, PerturbationRelaxesBelowOnePercentByT30WithoutGravity) {
   EXPECT_LE(worm.strain_at_30, 0.01);
 }
 
+
+// ---- test 11d: broad-phase equivalence ----
+
+// A brute-force stand-in for the geometry service: a plain vector of shapes, and an exact
+// OverlapSphere for capped cylinders (distance from the sphere centre to the solid <= radius).
+class VectorGeometry : public sdk::GeometryService {
+ public:
+  sdk::Result<sdk::ShapeId> Add(const sdk::Shape& shape) override {
+    shapes_.push_back(shape);
+    ++version_;
+    return sdk::ShapeId{static_cast<uint32_t>(shapes_.size() - 1), 0};
+  }
+  sdk::Status Move(sdk::ShapeId id, const sdk::Shape& shape) override {
+    shapes_.at(id.index) = shape;
+    ++version_;
+    return sdk::Status::Ok();
+  }
+  sdk::Status Remove(sdk::ShapeId) override { return sdk::Status::Error("not supported"); }
+  const sdk::Shape* Get(sdk::ShapeId id) const override {
+    return id.index < shapes_.size() ? &shapes_[id.index] : nullptr;
+  }
+  uint64_t Version() const override { return version_; }
+  void ForEach(const std::function<void(sdk::ShapeId, const sdk::Shape&)>& fn) const override {
+    for (size_t i = 0; i < shapes_.size(); ++i) fn({static_cast<uint32_t>(i), 0}, shapes_[i]);
+  }
+  std::optional<sdk::RayHit> RayCast(const glm::dvec3&, const glm::dvec3&,
+                                     double) const override {
+    return std::nullopt;
+  }
+  std::optional<sdk::ClosestPoint> Closest(const glm::dvec3&, double) const override {
+    return std::nullopt;
+  }
+  void OverlapSphere(const glm::dvec3& centre, double radius,
+                     const std::function<void(sdk::ShapeId, const sdk::Shape&)>& fn)
+      const override {
+    for (size_t i = 0; i < shapes_.size(); ++i) {
+      const sdk::Shape& s = shapes_[i];
+      if (s.type != sdk::ShapeType::kCylinder) continue;
+      const glm::dvec3 rel = centre - s.position;
+      const double along = glm::dot(rel, s.axis);
+      const double radial = glm::length(rel - along * s.axis);
+      const double dr = std::max(0.0, radial - s.radius);
+      const double dh = std::max(0.0, std::fabs(along) - s.half_height);
+      if (dr * dr + dh * dh <= radius * radius) fn({static_cast<uint32_t>(i), 0}, s);
+    }
+  }
+
+ private:
+  std::vector<sdk::Shape> shapes_;
+  uint64_t version_ = 0;
+};
+
+// Compared: for each pose, the set of (outline edge index, shape index) pairs that the plugin's
+// detection path would record — reproduced here as written in SpringMesh::GatherObstacles
+// (ground-plane box swept by all nodes over before/after, one OverlapSphere about its centre
+// with radius half its diagonal + 1e-6, vertical cylinders only) followed by the per-edge
+// prefilter of ResolveObstacles (edge box vs the circle's bounding square, then EdgeHitsCircle
+// on the end-of-step positions) — against the set from every outline edge × every circle with
+// EdgeHitsCircle (eq. 39, segment-aware). The detection loop is not callable on its own, so this
+// checks the plugin's culling logic, not its compiled loop.
+TEST(CollisionGeometry, BroadPhaseMatchesBruteForce) {
+  SpringMesh mesh(SnakePreset());
+  const int nodes = mesh.node_count();
+  std::vector<double> rest(3 * nodes), vel(3 * nodes);
+  std::vector<double> aux(1);
+  mesh.InitState({rest, vel, aux});
+  sdk::RandomStream rng(1111);
+  const double bw = mesh.settings().width;
+  int mismatched_poses = 0;
+  long brute_pairs = 0, sphere_culled = 0, box_culled = 0;
+  std::string first_mismatch;
+  for (int pose = 0; pose < 1000; ++pose) {
+    const double yaw = rng.Uniform(-std::numbers::pi, std::numbers::pi);
+    const glm::dvec3 shift(rng.Uniform(-20, 20), rng.Uniform(-20, 20), 0.0);
+    std::vector<double> before(3 * nodes), after(3 * nodes);
+    glm::dvec2 lo(1e300), hi(-1e300);
+    for (int i = 0; i < nodes; ++i) {
+      glm::dvec3 p = At(rest, i);
+      p.x += rng.Uniform(-0.3, 0.3) * bw;
+      p.y += rng.Uniform(-0.3, 0.3) * bw;
+      const glm::dvec3 r = shift + glm::dvec3(std::cos(yaw) * p.x - std::sin(yaw) * p.y,
+                                              std::sin(yaw) * p.x + std::cos(yaw) * p.y, p.z);
+      // one step's motion: a few hundredths of a body width in the ground plane
+      const glm::dvec3 e = r + glm::dvec3(rng.Uniform(-0.05, 0.05), rng.Uniform(-0.05, 0.05), 0);
+      for (int c = 0; c < 3; ++c) {
+        before[3 * i + c] = r[c];
+        after[3 * i + c] = e[c];
+      }
+      lo = glm::min(lo, glm::dvec2(e.x, e.y));
+      hi = glm::max(hi, glm::dvec2(e.x, e.y));
+    }
+    // 50 cylinders (diameters 1–3 BW) in the body's box grown by 4 BW
+    VectorGeometry geometry;
+    std::vector<Circle> all;
+    for (int o = 0; o < 50; ++o) {
+      sdk::Shape s;
+      s.type = sdk::ShapeType::kCylinder;
+      s.radius = rng.Uniform(0.5, 1.5) * bw;
+      s.half_height = 1.0;
+      s.position = {rng.Uniform(lo.x - 4 * bw, hi.x + 4 * bw),
+                    rng.Uniform(lo.y - 4 * bw, hi.y + 4 * bw), s.half_height};
+      ASSERT_TRUE(geometry.Add(s).ok());
+      all.push_back({s.position, s.radius});
+    }
+    // the plugin's path
+    glm::dvec2 slo(1e300), shi(-1e300);
+    for (int i = 0; i < nodes; ++i) {
+      for (const auto* q : {&before, &after}) {
+        const glm::dvec2 p((*q)[3 * i], (*q)[3 * i + 1]);
+        slo = glm::min(slo, p);
+        shi = glm::max(shi, p);
+      }
+    }
+    const glm::dvec2 centre = 0.5 * (slo + shi);
+    const double radius = 0.5 * glm::length(shi - slo) + 1e-6;
+    std::vector<std::pair<Circle, int>> candidates;
+    geometry.OverlapSphere(glm::dvec3(centre, 0.0), radius,
+                           [&](sdk::ShapeId id, const sdk::Shape& shape) {
+                             if (shape.type != sdk::ShapeType::kCylinder ||
+                                 std::fabs(shape.axis.z) < 0.999) {
+                               return;
+                             }
+                             candidates.push_back({{shape.position, shape.radius},
+                                                   static_cast<int>(id.index)});
+                           });
+    sphere_culled += 50 - static_cast<long>(candidates.size());
+    std::vector<std::pair<int, int>> plugin_pairs, brute;
+    for (size_t e = 0; e < mesh.outline().size(); ++e) {
+      const auto [a, b] = mesh.outline()[e];
+      const glm::dvec3 pa = At(after, a), pb = At(after, b);
+      for (const auto& [c, id] : candidates) {
+        if (std::min(pa.x, pb.x) > c.centre.x + c.radius ||
+            std::max(pa.x, pb.x) < c.centre.x - c.radius ||
+            std::min(pa.y, pb.y) > c.centre.y + c.radius ||
+            std::max(pa.y, pb.y) < c.centre.y - c.radius) {
+          ++box_culled;
+          continue;
+        }
+        if (EdgeHitsCircle(pa, pb, c)) plugin_pairs.push_back({static_cast<int>(e), id});
+      }
+      for (size_t o = 0; o < all.size(); ++o) {
+        if (EdgeHitsCircle(pa, pb, all[o])) brute.push_back({static_cast<int>(e), static_cast<int>(o)});
+      }
+    }
+    // as sets: each pair is found at most once per edge loop, then sorted
+    std::sort(plugin_pairs.begin(), plugin_pairs.end());
+    std::sort(brute.begin(), brute.end());
+    brute_pairs += static_cast<long>(brute.size());
+    if (plugin_pairs != brute) {
+      if (mismatched_poses == 0) {
+        first_mismatch = "pose " + std::to_string(pose) + ": plugin " +
+                         std::to_string(plugin_pairs.size()) + " pairs, brute force " +
+                         std::to_string(brute.size());
+      }
+      ++mismatched_poses;
+    }
+  }
+  std::printf("test 11d: %d of 1000 poses differ (%s); %ld brute-force pairs in all; sphere "
+              "culled %ld of 50000 obstacles, edge boxes culled %ld candidate pairs\n",
+              mismatched_poses, first_mismatch.c_str(), brute_pairs, sphere_culled, box_culled);
+  EXPECT_EQ(mismatched_poses, 0) << first_mismatch;
+  EXPECT_GT(brute_pairs, 1000);  // the field actually touches the body
+  EXPECT_GT(sphere_culled, 0);   // and the sphere query culls something
+}
+
+// ---- tests 12c–e: resolution of hand-built contacts ----
+
+// One call of Project on hand-built states: before = q0, the step's velocity v (semi-implicit
+// Euler: after = q0 + dt·v), no floor, no friction, the given circles as the only obstacles.
+struct HandStep {
+  SpringMesh mesh;
+  std::vector<double> q0, v_in, q_pre, q, v, aux;
+  sdk::StepContext ctx;
+  HandStep(int segments, std::vector<Circle> circles, double restitution, double dt)
+      : mesh(
+            [&] {
+              SpringMeshSettings s = SnakePreset();
+              s.segments = segments;
+              s.floor = false;
+              s.directional_friction = false;
+              s.restitution = restitution;
+              s.extra_obstacles = std::move(circles);
+              return s;
+            }(),
+            nullptr, 0.0) {
+    q0.assign(3 * mesh.node_count(), 0.0);
+    v_in.assign(3 * mesh.node_count(), 0.0);
+    aux.assign(1, 0.0);
+    mesh.InitState({q0, v_in, aux});
+    ctx.dt = dt;
+  }
+  void SetV(int i, const glm::dvec3& x) {
+    for (int c = 0; c < 3; ++c) v_in[3 * i + c] = x[c];
+  }
+  void SetQ0(int i, const glm::dvec3& x) {
+    for (int c = 0; c < 3; ++c) q0[3 * i + c] = x[c];
+  }
+  void Run() {
+    q_pre.resize(q0.size());
+    for (size_t k = 0; k < q0.size(); ++k) q_pre[k] = q0[k] + ctx.dt * v_in[k];
+    q = q_pre;
+    v = v_in;
+    mesh.Project(ctx, sdk::ConstStateView(q0, v_in, aux), {q, v, aux});
+  }
+  int HitCount(const Circle& c, int* which = nullptr) const {
+    int hits = 0;
+    for (size_t e = 0; e < mesh.outline().size(); ++e) {
+      const auto [a, b] = mesh.outline()[e];
+      if (EdgeHitsCircle(At(q_pre, a), At(q_pre, b), c)) {
+        ++hits;
+        if (which) *which = static_cast<int>(e);
+      }
+    }
+    return hits;
+  }
+  glm::dvec3 Dv(int i) const { return At(v, i) - At(v_in, i); }
+  // τ of the plugin's record for edge (a, b): the same BisectContact call on the same inputs
+  double Tau(int a, int b, const Circle& c) const {
+    return BisectContact(At(q0, a), At(q_pre, a), At(q0, b), At(q_pre, b), c).tau;
+  }
+};
+
+// pyramid node indices for N segments
+int NodeL(int n, int i) { return n + 1 + i; }
+
+TEST(CollisionResolution, BothEndNodesOfTheHittingEdgeGetTheIdenticalDv) {
+  // edge L0–L1 (y = 0.5, x from −0.5 to −1.5) moves by (0.025, 0.1) into a circle of radius 0.2
+  // whose lowest point is (−0.8, 0.55): contact at τ = 0.5, u = 0.3125 (not the midpoint)
+  const Circle c{{-0.8, 0.75, 0}, 0.2};
+  const int n = 3, l0 = NodeL(n, 0), l1 = NodeL(n, 1);
+  {
+    HandStep h(n, {c}, 1.0, 0.1);
+    for (int i = 0; i < h.mesh.node_count(); ++i) h.SetV(i, {0.25, 1.0, 0.0});
+    h.Run();
+    int edge = -1;
+    ASSERT_EQ(h.HitCount(c, &edge), 1);
+    ASSERT_EQ(h.mesh.outline()[edge], std::make_pair(l0, l1));
+    // equal velocities before: identical Δv means identical v' to the bit
+    EXPECT_EQ(At(h.v, l0), At(h.v, l1));
+    EXPECT_EQ(h.Dv(l0), h.Dv(l1));
+    EXPECT_NEAR(At(h.v, l0).x, 0.25, 1e-9);  // reflection about n ≈ (0, −1): v' ≈ (0.25, −1)
+    EXPECT_NEAR(At(h.v, l0).y, -1.0, 1e-9);
+    for (int i = 0; i < h.mesh.node_count(); ++i) {
+      if (i != l0 && i != l1) {
+        EXPECT_EQ(At(h.v, i), At(h.v_in, i)) << "node " << i;
+      }
+    }
+    std::printf("test 12c (equal end velocities): dv L0 (%.17g, %.17g), dv L1 (%.17g, %.17g)\n",
+                h.Dv(l0).x, h.Dv(l0).y, h.Dv(l1).x, h.Dv(l1).y);
+  }
+  {
+    // different end velocities: v' − v can differ only by the rounding of v + Δv
+    HandStep h(n, {c}, 1.0, 0.1);
+    for (int i = 0; i < h.mesh.node_count(); ++i) h.SetV(i, {0.25, 1.0, 0.0});
+    h.SetV(l1, {0.125, 0.75, 0.0});
+    h.Run();
+    ASSERT_EQ(h.HitCount(c), 1);
+    const glm::dvec3 da = h.Dv(l0), db = h.Dv(l1);
+    std::printf("test 12c (different end velocities): dv L0 (%.17g, %.17g), dv L1 (%.17g, "
+                "%.17g)\n", da.x, da.y, db.x, db.y);
+    EXPECT_GT(glm::length(da), 0.1);
+    EXPECT_LE(glm::length(da - db), 4e-16 * glm::length(da));
+  }
+}
+
+// A V-shaped chain L0–L1–L2 (L1 at the bottom) rises into a large circle that sits in the V: the
+// edge L0–L1 touches first (τ1), L1–L2 later (τ2), both well inside the edges and both still
+// crossing the circle at the end of the step, so both records reach the flag test.
+HandStep SharedNodeStep(double* tau1, double* tau2, Circle* circle) {
+  const int n = 3;
+  const double slope = 0.8, r = 1.2, dy = 0.1, t1 = 0.7, t2 = 0.85;
+  const double cos_t = 1.0 / std::sqrt(1 + slope * slope), tan_t = slope;
+  const glm::dvec3 l1(-1.5, 0.5, 0.0);
+  // centre tangent to line L0–L1 at τ1 and to line L1–L2 at τ2 (L1 at y1 + dy·τ)
+  const double yc = r / cos_t + l1.y + dy * 0.5 * (t1 + t2);
+  const double delta = dy * (t2 - t1) / (2 * tan_t);
+  const Circle c{{l1.x + delta, yc, 0.0}, r};
+  HandStep h(n, {c}, 1.0, 0.1);
+  h.SetQ0(NodeL(n, 0), {-0.5, 0.5 + slope, 0.0});
+  h.SetQ0(NodeL(n, 2), {-2.5, 0.5 + slope, 0.0});
+  for (int i = 0; i < h.mesh.node_count(); ++i) h.SetV(i, {0.0, dy / h.ctx.dt, 0.0});
+  h.Run();
+  *tau1 = h.Tau(NodeL(n, 0), NodeL(n, 1), c);
+  *tau2 = h.Tau(NodeL(n, 1), NodeL(n, 2), c);
+  *circle = c;
+  return h;
+}
+
+TEST(CollisionResolution, SharedNodeTakesItsDvOnce) {
+  double tau1 = 0, tau2 = 0;
+  Circle c;
+  const HandStep h = SharedNodeStep(&tau1, &tau2, &c);
+  const int n = 3, l0 = NodeL(n, 0), l1 = NodeL(n, 1), l2 = NodeL(n, 2);
+  // preconditions: exactly the two edges at L1 hit, L0–L1 first, and L1–L2 still crosses the
+  // circle with L1 where the first resolution put it (so the plugin's re-test keeps the record)
+  ASSERT_EQ(h.HitCount(c), 2);
+  ASSERT_TRUE(EdgeHitsCircle(At(h.q_pre, l0), At(h.q_pre, l1), c));
+  ASSERT_TRUE(EdgeHitsCircle(At(h.q_pre, l1), At(h.q_pre, l2), c));
+  ASSERT_LT(tau1, tau2);
+  ASSERT_TRUE(EdgeHitsCircle(At(h.q, l1), At(h.q_pre, l2), c));
+  const glm::dvec3 d0 = h.Dv(l0), d1 = h.Dv(l1), d2 = h.Dv(l2);
+  std::printf("test 12d: tau1 %.6f tau2 %.6f; dv L0 (%.6g, %.6g), L1 (%.6g, %.6g), "
+              "L2 (%.6g, %.6g)\n", tau1, tau2, d0.x, d0.y, d1.x, d1.y, d2.x, d2.y);
+  // L1 took the first record's Δv (the same as its partner L0, to the bit: equal v before) ...
+  EXPECT_GT(glm::length(d0), 0.1);
+  EXPECT_EQ(d1, d0);
+  // ... the second record was resolved (L2 got its own, different Δv) but added nothing to L1
+  EXPECT_GT(glm::length(d2), 0.1);
+  EXPECT_GT(glm::length(d2 - d0), 0.1);
+  for (int i = 0; i < h.mesh.node_count(); ++i) {
+    if (i != l0 && i != l1 && i != l2) {
+      EXPECT_EQ(h.Dv(i), glm::dvec3(0.0)) << "node " << i;
+    }
+  }
+}
+
+TEST(CollisionResolution, ReintegratedPositionsFinishTheStepFromTheContact) {
+  // every node whose velocity changed ends at x(τ) + (1 − τ)·Δt·v', with τ of its record and
+  // x(τ) on the straight path from the start to the unresolved end; the others are untouched
+  double worst = 0.0;
+  int changed = 0;
+  auto check = [&](const HandStep& h, const std::vector<std::array<int, 3>>& node_edge,
+                   const Circle& c) {
+    for (int i = 0; i < h.mesh.node_count(); ++i) {
+      int a = -1, b = -1;
+      for (const auto& ne : node_edge) {
+        if (ne[0] == i) a = ne[1], b = ne[2];
+      }
+      if (a < 0) {
+        EXPECT_EQ(At(h.q, i), At(h.q_pre, i)) << "node " << i;
+        continue;
+      }
+      ++changed;
+      const double tau = h.Tau(a, b, c);
+      const glm::dvec3 x_tau = At(h.q0, i) + tau * (At(h.q_pre, i) - At(h.q0, i));
+      const glm::dvec3 expect = x_tau + (1.0 - tau) * h.ctx.dt * At(h.v, i);
+      worst = std::max(worst, glm::length(At(h.q, i) - expect));
+    }
+  };
+  const int n = 3, l0 = NodeL(n, 0), l1 = NodeL(n, 1), l2 = NodeL(n, 2);
+  {
+    const Circle c{{-0.8, 0.75, 0}, 0.2};
+    HandStep h(n, {c}, 1.0, 0.1);
+    for (int i = 0; i < h.mesh.node_count(); ++i) h.SetV(i, {0.25, 1.0, 0.0});
+    h.SetV(l1, {0.125, 0.75, 0.0});
+    h.Run();
+    check(h, {{l0, l0, l1}, {l1, l0, l1}}, c);
+  }
+  {
+    double tau1, tau2;
+    Circle c;
+    const HandStep h = SharedNodeStep(&tau1, &tau2, &c);
+    check(h, {{l0, l0, l1}, {l1, l0, l1}, {l2, l1, l2}}, c);
+  }
+  std::printf("test 12e: %d re-integrated nodes, worst |x_end - (x(tau) + (1-tau) dt v')| %.3g "
+              "(bound 1e-12)\n", changed, worst);
+  EXPECT_EQ(changed, 5);
+  EXPECT_LE(worst, 1e-12);
+}
+
 }  // namespace
 }  // namespace choreo::spring_mesh
