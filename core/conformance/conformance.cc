@@ -411,6 +411,23 @@ std::string CheckEnergy(PluginRegistry& reg, const FactoryInfo& f, std::string& 
   return worst <= 0.01 ? "" : "symplectic integrator drifts: " + info;
 }
 
+// an integrator's measured order (and energy, when symplectic) against what it declares
+std::string CheckIntegrator(PluginRegistry& reg, const FactoryInfo& f) {
+  // a fresh instance, outside any world, tells the declared order and symplecticity
+  auto made = core::DetachedObject::Create(f, {}, "probe");
+  if (!made.ok()) return made.status().message();
+  const auto* integ = static_cast<const sdk::Integrator*>(made.value()->object());
+  std::string info;
+  std::string verdict = CheckOrder(reg, f, *integ, info);
+  if (verdict.empty() && integ->Symplectic()) {
+    std::string energy;
+    verdict = CheckEnergy(reg, f, energy);
+    info += "; " + energy;
+  }
+  std::fprintf(stdout, "      %s\n", info.c_str());
+  return verdict;
+}
+
 // runs `fn` in a child process; the verdict comes back through a pipe
 std::string RunIsolated(const std::function<std::string()>& fn, int timeout, bool& crashed) {
   crashed = false;
@@ -492,44 +509,7 @@ int Run(const Options& options, std::ostream& out) {
     }
     checks.push_back({"lifecycle " + f.id, [&reg, &f] { return CheckLifecycle(reg, f); }});
     if (f.factory->kind == CHOREO_KIND_INTEGRATOR) {
-      checks.push_back({"order " + f.id, [&reg, &f, &options] {
-                          // an instance tells the declared order and symplecticity
-                          auto built = BuildWorld(reg, f, nullptr);
-                          if (!built.ok()) return built.status().message();
-                          sdk::Status ok = built.value()->Prepare();
-                          if (!ok.ok()) return ok.message();
-                          (void)options;
-                          std::string info;
-                          // the oscillator's integrator instance is private to the world; a fresh
-                          // one is made through the factory to ask for its order
-                          ChoreoStatus st{};
-                          sdk::Params params;
-                          std::vector<std::string> problems;
-                          params = core::ValidateParams(f.factory->params, f.factory->param_count, {}, problems);
-                          struct NullHost final : sdk::Host {
-                            void Log(sdk::LogLevel, std::string_view) override {}
-                            sdk::GeometryService& Geometry() override { std::abort(); }
-                            uint64_t Seed() const override { return 0; }
-                            const std::string& Name() const override { return name; }
-                            sdk::Object* Lookup(const sdk::ObjectRef&) override { return nullptr; }
-                            glm::dvec3 Gravity() const override { return {}; }
-                            double TimeStep() const override { return 0.01; }
-                            std::string name = "probe";
-                          } host;
-                          ChoreoCreateArgs args{sizeof(ChoreoCreateArgs), &params, static_cast<sdk::Host*>(&host), "probe"};
-                          void* made = f.factory->create(&args, &st);
-                          if (!made) return std::string("create failed: ") + st.message;
-                          auto* integ = static_cast<sdk::Integrator*>(static_cast<sdk::Object*>(made));
-                          std::string verdict = CheckOrder(reg, f, *integ, info);
-                          if (verdict.empty() && integ->Symplectic()) {
-                            std::string einfo;
-                            verdict = CheckEnergy(reg, f, einfo);
-                            info += "; " + einfo;
-                          }
-                          f.factory->destroy(made);
-                          std::fprintf(stdout, "      %s\n", info.c_str());
-                          return verdict;
-                        }});
+      checks.push_back({"order " + f.id, [&reg, &f] { return CheckIntegrator(reg, f); }});
     }
   }
   int passed = 0, failed = 0;

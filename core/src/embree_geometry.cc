@@ -71,6 +71,17 @@ void IntersectCallback(const RTCIntersectFunctionNArguments* args) {
   rh->hit.primID = args->primID;
 }
 
+// a float point query around `p` whose radius covers every shape the exact radius does
+RTCPointQuery PaddedQuery(const glm::dvec3& p, double radius) {
+  RTCPointQuery q;
+  q.x = static_cast<float>(p.x);
+  q.y = static_cast<float>(p.y);
+  q.z = static_cast<float>(p.z);
+  q.time = 0.0f;
+  q.radius = PadUp(radius, EmbreeGeometry::kPadRelative * (glm::length(p) + radius) + 1e-7);
+  return q;
+}
+
 }  // namespace
 
 struct EmbreeGeometry::Impl {
@@ -197,12 +208,7 @@ std::optional<sdk::ClosestPoint> EmbreeGeometry::Closest(const glm::dvec3& point
     decltype(offer)* offer_fn;
     const std::optional<sdk::ClosestPoint>* best;
   } ctx{this, &offer, &best};
-  RTCPointQuery q;
-  q.x = static_cast<float>(point.x);
-  q.y = static_cast<float>(point.y);
-  q.z = static_cast<float>(point.z);
-  q.time = 0.0f;
-  q.radius = PadUp(radius, kPadRelative * (glm::length(point) + radius) + 1e-7);
+  RTCPointQuery q = PaddedQuery(point, radius);
   RTCPointQueryContext pctx;
   rtcInitPointQueryContext(&pctx);
   rtcPointQuery(impl_->scene, &q, &pctx,
@@ -239,12 +245,7 @@ void EmbreeGeometry::OverlapSphere(
     double radius;
     std::vector<uint32_t>* hits;
   } ctx{this, centre, radius, &hits};
-  RTCPointQuery q;
-  q.x = static_cast<float>(centre.x);
-  q.y = static_cast<float>(centre.y);
-  q.z = static_cast<float>(centre.z);
-  q.time = 0.0f;
-  q.radius = PadUp(radius, kPadRelative * (glm::length(centre) + radius) + 1e-7);
+  RTCPointQuery q = PaddedQuery(centre, radius);
   RTCPointQueryContext pctx;
   rtcInitPointQueryContext(&pctx);
   rtcPointQuery(impl_->scene, &q, &pctx,
