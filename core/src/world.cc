@@ -265,6 +265,13 @@ struct World::Impl : public sdk::PrepareContext, public sdk::WorldAccess {
   sdk::Status CreateObjects();
   void Layout();
   sdk::Status StepOnce();
+  // the error recorded for object `i` during the step; every recorded error is cleared, so a
+  // world restored after the fault steps cleanly
+  sdk::Status TakeStepError(uint32_t i) {
+    sdk::Status error = sdk::Status::Error(step_errors[i]);
+    for (std::string& e : step_errors) e.clear();
+    return error;
+  }
   void MaybeFrame(World& self);
   sdk::Status CheckFinite(const Entry& e);
   sdk::Status SampleRecording();
@@ -757,7 +764,7 @@ sdk::Status World::Impl::StepOnce() {
     for (size_t k = 0; k < controllers.size(); ++k) compute(k);
   }
   for (uint32_t i : controllers) {
-    if (!step_errors[i].empty()) return sdk::Status::Error(step_errors[i]);
+    if (!step_errors[i].empty()) return TakeStepError(i);
   }
   // 3. simulators advance, independently, then project
   pool->ParallelFor(simulators.size(), [&](size_t k) {
@@ -795,15 +802,16 @@ sdk::Status World::Impl::StepOnce() {
     } catch (const std::exception& ex) {
       step_errors[simulators[k]] = "simulator " + e.Describe() + " threw at step " +
                                    std::to_string(step) + ": " + ex.what();
+      return;
     }
+    // 4. the guard, on the same thread while the state is in cache: a non-finite or exploding
+    // value stops the run
+    sdk::Status finite = CheckFinite(e);
+    if (!finite.ok()) step_errors[simulators[k]] = finite.message();
   });
+  // the first simulator in scene order with a problem is the one reported, whatever the threads
   for (uint32_t i : simulators) {
-    if (!step_errors[i].empty()) return sdk::Status::Error(step_errors[i]);
-  }
-  // 4. the guard: the first non-finite or exploding value stops the run
-  for (uint32_t i : simulators) {
-    sdk::Status ok = CheckFinite(entries[i]);
-    if (!ok.ok()) return ok;
+    if (!step_errors[i].empty()) return TakeStepError(i);
   }
   // time is a multiple of dt, never a running sum, so it does not drift over long runs
   ++step;
