@@ -247,6 +247,20 @@ TEST(World, NanGuardStopsAtTheFirstBadStepAndKeepsTheRecording) {
   EXPECT_FALSE(rec.value().truncated);
 }
 
+TEST(World, RestoringAfterAFaultStepsCleanly) {
+  WorldSettings s;
+  s.dt = 0.01;
+  auto w = MakeWorld(s);
+  (void)w->Add("choreo_test.faulty.nan", "bad", {{"nan_after", 0.1}}, {});
+  ASSERT_TRUE(w->Prepare().ok());
+  const std::string start = w->Snapshot();
+  ASSERT_FALSE(w->Step(20).ok());
+  ASSERT_TRUE(w->Restore(start).ok());
+  // the fault and its per-step record are gone: the steps before t = 0.1 are fine again
+  EXPECT_TRUE(w->Step(5).ok());
+  EXPECT_NEAR(w->time(), 0.05, 1e-12);
+}
+
 TEST(World, ThrowingCreateIsReportedAndNothingStaysCreated) {
   auto w = MakeWorld();
   (void)w->Add("choreo.particles.spring_chain", "fine", {}, {"s.py", 1});
