@@ -74,16 +74,6 @@ SpringMeshSettings WormPreset() {
   return s;
 }
 
-glm::dvec3 SpringForce(const glm::dvec3& pa, const glm::dvec3& pb, const glm::dvec3& va,
-                       const glm::dvec3& vb, double rest, double ks, double kd) {
-  const glm::dvec3 d = pb - pa;
-  const double l = glm::length(d);
-  if (!(l > 0.0)) return glm::dvec3(0.0);
-  const glm::dvec3 e = d / l;
-  const double rate = glm::dot(vb - va, e);
-  return (ks * (rest - l) - kd * rate) * e;
-}
-
 glm::dvec3 Ratchet(const glm::dvec3& v, const glm::dvec3& s, double rho) {
   const double vs = glm::dot(v, s);
   return vs < 0.0 ? v - rho * vs * s : v;
@@ -470,6 +460,16 @@ void SpringMesh::Project(const sdk::StepContext& ctx, sdk::ConstStateView before
 void SpringMesh::GatherObstacles(sdk::ConstStateView before, sdk::ConstStateView after) {
   circles_ = s_.extra_obstacles;
   if (!host_) return;
+  // a world without cylinders needs no query; recounted only when the shapes change
+  const sdk::GeometryService& geometry = host_->Geometry();
+  if (geometry.Version() != geometry_version_) {
+    cylinder_count_ = 0;
+    geometry.ForEach([&](sdk::ShapeId, const sdk::Shape& shape) {
+      cylinder_count_ += shape.type == sdk::ShapeType::kCylinder;
+    });
+    geometry_version_ = geometry.Version();
+  }
+  if (cylinder_count_ == 0) return;
   glm::dvec2 lo(1e300), hi(-1e300);
   for (int i = 0; i < node_count(); ++i) {
     for (const auto* q : {&before.q, &after.q}) {
@@ -480,7 +480,7 @@ void SpringMesh::GatherObstacles(sdk::ConstStateView before, sdk::ConstStateView
   }
   const glm::dvec2 centre = 0.5 * (lo + hi);
   const double radius = 0.5 * glm::length(hi - lo) + 1e-6;
-  host_->Geometry().OverlapSphere(glm::dvec3(centre, 0.0), radius, [&](sdk::ShapeId, const sdk::Shape& shape) {
+  geometry.OverlapSphere(glm::dvec3(centre, 0.0), radius, [&](sdk::ShapeId, const sdk::Shape& shape) {
     if (shape.type != sdk::ShapeType::kCylinder || std::fabs(shape.axis.z) < 0.999) return;
     circles_.push_back({shape.position, shape.radius});
   });

@@ -9,6 +9,8 @@
 #include <array>
 #include <vector>
 
+#include <glm/geometric.hpp>
+
 #include "choreo/sdk/simulator.h"
 #include "collision.h"
 
@@ -54,8 +56,16 @@ struct Spring {
 
 /// Spring force on node b (node a gets the negative): `(k_s (L − l) − k_d (Δv·e)) e`, with
 /// e = unit(p_b − p_a) and Δv = v_b − v_a (digest §2.1).
-glm::dvec3 SpringForce(const glm::dvec3& pa, const glm::dvec3& pb, const glm::dvec3& va,
-                       const glm::dvec3& vb, double rest, double ks, double kd);
+/// Inline: it runs once per spring per force evaluation.
+inline glm::dvec3 SpringForce(const glm::dvec3& pa, const glm::dvec3& pb, const glm::dvec3& va,
+                              const glm::dvec3& vb, double rest, double ks, double kd) {
+  const glm::dvec3 d = pb - pa;
+  const double l = glm::length(d);
+  if (!(l > 0.0)) return glm::dvec3(0.0);
+  const glm::dvec3 e = d / l;
+  const double rate = glm::dot(vb - va, e);
+  return (ks * (rest - l) - kd * rate) * e;
+}
 
 /// Directional friction of one contact node (digest §4): removes ρ times the backward component
 /// of v along the unit spine s.
@@ -140,6 +150,9 @@ class SpringMesh : public sdk::Simulator {
 
   // caches: rebuilt from the geometry service, or per-step scratch that never outlives a call
   std::vector<Circle> circles_;
+  // a cache of the geometry service, rebuilt when its version changes (not simulation state)
+  uint64_t geometry_version_ = ~0ull;
+  int cylinder_count_ = 0;
   std::vector<glm::dvec3> seg_spine_, node_spine_;
   std::vector<char> flagged_;
   std::vector<ContactRecord> records_;
