@@ -46,6 +46,9 @@ class Worm final : public SpringMesh {
       sdk::Real("restitution", "1", 1.0, {0.0, 1.0},                                              \
                 "Obstacle restitution c (1 = elastic, frictionless, as the thesis).",            \
                 CHOREO_PARAM_LIVE),                                                               \
+      sdk::Bool("node_contact_rule", true,                                                        \
+                "A contact exactly on a node gives 2/3 of the impulse to it and to each of its "  \
+                "two neighbours around the body (thesis 4.4)."),                                  \
       sdk::Real("amplitude", "1", AMPLITUDE, {-0.9, 0.9},                                         \
                 "Preset muscle amplitude c (fraction of L_nat) used by muscle_wave by default."), \
       sdk::Real("wavelength", "1", 12.0, {1.0, 1000.0},                                           \

@@ -54,6 +54,7 @@ SpringMeshSettings FromParams(const sdk::Params& p, Topology topology) {
   s.ratchet = p.Real("ratchet");
   s.obstacles = p.Bool("obstacles");
   s.restitution = p.Real("restitution");
+  s.node_contact_rule = p.Bool("node_contact_rule");
   s.amplitude = p.Real("amplitude");
   s.wavelength = p.Real("wavelength");
   s.force_dt = p.Bool("force_dt");
@@ -109,6 +110,7 @@ void SpringMesh::Build() {
   outline_.clear();
   footprints_.clear();
   skin_.clear();
+  around_.clear();
   auto add = [&](int a, int b) {
     springs_.push_back({a, b, glm::length(local[b] - local[a])});
     return static_cast<int>(springs_.size()) - 1;
@@ -155,6 +157,16 @@ void SpringMesh::Build() {
       m.dorsal.push_back(add(D(i), D(i + 1)));
       muscles_.push_back(m);
     }
+    // neighbours around the body: the rib triangle L, R, D; the nose and tail tips take the
+    // lateral nodes of their segment
+    around_.assign(4 * n + 1, {-1, -1});
+    for (int i = 0; i < n; ++i) {
+      around_[L(i)] = {R(i), D(i)};
+      around_[R(i)] = {L(i), D(i)};
+      around_[D(i)] = {L(i), R(i)};
+    }
+    around_[J(0)] = {L(0), R(0)};
+    around_[J(n)] = {L(n - 1), R(n - 1)};
     // outline: the lateral chains through L and R from nose to tail
     for (int side = 0; side < 2; ++side) {
       const auto S = [&](int i) { return side == 0 ? L(i) : R(i); };
@@ -174,6 +186,12 @@ void SpringMesh::Build() {
       local[N(k, kDR)] = {-k * g, -0.5 * h, z};
       local[N(k, kDL)] = {-k * g, 0.5 * h, z};
       ventral_[N(k, kVL)] = ventral_[N(k, kVR)] = 1;
+      // neighbours around the ring: each ventral node's other ventral and its dorsal above
+      if (around_.empty()) around_.assign(4 * (n + 1), {-1, -1});
+      around_[N(k, kVL)] = {N(k, kVR), N(k, kDL)};
+      around_[N(k, kVR)] = {N(k, kVL), N(k, kDR)};
+      around_[N(k, kDL)] = {N(k, kDR), N(k, kVL)};
+      around_[N(k, kDR)] = {N(k, kDL), N(k, kVR)};
       // four ring edges and the two ring-face diagonals
       add(N(k, kVL), N(k, kVR));
       add(N(k, kVR), N(k, kDR));
@@ -545,18 +563,31 @@ int SpringMesh::ResolveObstacles(const sdk::StepContext& ctx, sdk::ConstStateVie
     const glm::dvec3 vb = (1.0 - u) * At(after.v, a) + u * At(after.v, b);
     const glm::dvec3 dv = Reflect(vb, normal, s_.restitution) - vb;
     if (dv == glm::dvec3(0.0)) continue;
-    // the end nodes move as a rigid bar at impact, then finish the step with the new velocity
-    const int ends[2] = {a, b};
-    const glm::dvec3 at_contact[2] = {xa, xb};
-    for (int k = 0; k < 2; ++k) {
-      const int i = ends[k];
-      if (flag[i]) continue;
-      const glm::dvec3 v = At(after.v, i) + dv;
-      const glm::dvec3 x = at_contact[k] + (1.0 - tau) * ctx.dt * v;
+    // the nodes that take the impulse finish the step from their contact-time position with
+    // the new velocity
+    auto give = [&](int i, const glm::dvec3& x_contact, const glm::dvec3& change) {
+      if (i < 0 || flag[i]) return;
+      const glm::dvec3 v = At(after.v, i) + change;
+      const glm::dvec3 x = x_contact + (1.0 - tau) * ctx.dt * v;
       Put(after.v, i, v);
       after.q[3 * i] = x.x;
       after.q[3 * i + 1] = x.y;
       flag[i] = 1;
+    };
+    const bool on_node = s_.node_contact_rule && (u <= 1e-9 || u >= 1.0 - 1e-9);
+    if (on_node) {
+      // exactly on a node (§6.3 item 7): it and its two neighbours around the body each take
+      // 2/3 of Δv, a deliberate slight over-push that stands for the incompressible body
+      const int j = u < 0.5 ? a : b;
+      const glm::dvec3 share = (2.0 / 3.0) * dv;
+      for (int i : {j, around_[j][0], around_[j][1]}) {
+        if (i < 0) continue;
+        give(i, At(before.q, i) + tau * (At(x_end_, i) - At(before.q, i)), share);
+      }
+    } else {
+      // the end nodes move as a rigid bar at impact
+      give(a, xa, dv);
+      give(b, xb, dv);
     }
   }
   return count;

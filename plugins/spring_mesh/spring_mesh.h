@@ -38,6 +38,7 @@ struct SpringMeshSettings {
   double ratchet = 1.0;         ///< ρ of §4: fraction of the backward velocity removed
   bool obstacles = true;        ///< collide with vertical cylinders of the geometry service
   double restitution = 1.0;     ///< obstacle restitution c (§6.3)
+  bool node_contact_rule = true;  ///< 2/3 of Δv to a node hit exactly and its two neighbours
   double amplitude = 0.32;      ///< preset muscle amplitude c, read by muscle_wave
   double wavelength = 12.0;     ///< preset wavelength λ in segments, read by muscle_wave
   bool force_dt = false;        ///< accept a time step above the hard stability bound
@@ -144,7 +145,8 @@ class SpringMesh : public sdk::Simulator {
   std::vector<char> ventral_;
   std::vector<MuscleGroup> muscles_;
   std::vector<std::pair<int, int>> outline_;
-  std::vector<std::array<int, 3>> skin_;  // triangles drawn over the cage (pyramid faces)
+  std::vector<std::array<int, 3>> skin_;
+  std::vector<std::array<int, 2>> around_;  // each node's two neighbours around the body (§6.3.7)  // triangles drawn over the cage (pyramid faces)
   std::vector<std::array<int, 4>> footprints_;  ///< ground quadrilateral of each segment
   double dt_estimate_ = 0.0;
 

@@ -1036,5 +1036,44 @@ TEST(CollisionResolution, ReintegratedPositionsFinishTheStepFromTheContact) {
   EXPECT_LE(worst, 1e-12);
 }
 
+// §6.3 item 7: a contact exactly on a node. L1 of a 3-segment snake is pushed up (+y) into a small
+// circle centred above it, with every other node at rest on the straight line of the L chain, so
+// the tip L1 touches first (u = 1 on edge L0–L1). With the rule, L1 and its two neighbours around
+// the body, R1 and D1, each take 2/3 of Δv = −2V ŷ; without it, the edge's end nodes L0 and L1
+// take Δv in full.
+TEST(CollisionResolution, ContactExactlyOnANodeSharesTwoThirdsAroundTheBody) {
+  const int L0 = 4, L1 = 5, R1 = 8, D1 = 11;  // pyramid numbering for N = 3 (spring_mesh.cc Build)
+  const double V = 2.0, dt = 0.1;
+  for (bool rule : {true, false}) {
+    SpringMeshSettings s = SnakePreset();
+    s.segments = 3;
+    s.floor = false;
+    s.directional_friction = false;
+    s.node_contact_rule = rule;
+    std::vector<double> q0(3 * 13), v0(3 * 13, 0.0), aux(1, 0.0);
+    SpringMesh probe(s, nullptr, 0.0);
+    probe.InitState({q0, v0, aux});
+    const glm::dvec3 l1 = At(q0, L1);
+    s.extra_obstacles = {Circle{l1 + glm::dvec3(0.0, 0.3, 0.0), 0.2}};
+    SpringMesh mesh(s, nullptr, 0.0);
+    v0[3 * L1 + 1] = V;
+    std::vector<double> q(q0), v(v0);
+    for (size_t k = 0; k < q.size(); ++k) q[k] += dt * v0[k];
+    sdk::StepContext ctx;
+    ctx.dt = dt;
+    mesh.Project(ctx, sdk::ConstStateView(q0, v0, aux), {q, v, aux});
+    if (rule) {
+      EXPECT_NEAR(v[3 * L1 + 1], V - 4.0 * V / 3.0, 1e-12);
+      EXPECT_NEAR(v[3 * R1 + 1], -4.0 * V / 3.0, 1e-12);
+      EXPECT_NEAR(v[3 * D1 + 1], -4.0 * V / 3.0, 1e-12);
+      EXPECT_EQ(v[3 * L0 + 1], 0.0);  // the edge's other end is not a neighbour around the body
+    } else {
+      EXPECT_NEAR(v[3 * L1 + 1], -V, 1e-12);
+      EXPECT_NEAR(v[3 * L0 + 1], -2.0 * V, 1e-12);
+      EXPECT_EQ(v[3 * R1 + 1], 0.0);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace choreo::spring_mesh
