@@ -71,6 +71,11 @@ void IntersectCallback(const RTCIntersectFunctionNArguments* args) {
   rh->hit.primID = args->primID;
 }
 
+// the slot behind an Embree geometry id, for the point-query callbacks
+const UserData* DataOf(RTCScene scene, unsigned geom_id) {
+  return static_cast<const UserData*>(rtcGetGeometryUserData(rtcGetGeometry(scene, geom_id)));
+}
+
 // a float point query around `p` whose radius covers every shape the exact radius does
 RTCPointQuery PaddedQuery(const glm::dvec3& p, double radius) {
   RTCPointQuery q;
@@ -214,8 +219,7 @@ std::optional<sdk::ClosestPoint> EmbreeGeometry::Closest(const glm::dvec3& point
   rtcPointQuery(impl_->scene, &q, &pctx,
                 [](RTCPointQueryFunctionArguments* args) -> bool {
                   auto* c = static_cast<Ctx*>(args->userPtr);
-                  const auto* data = static_cast<const UserData*>(
-                      rtcGetGeometryUserData(rtcGetGeometry(c->self->impl_->scene, args->geomID)));
+                  const UserData* data = DataOf(c->self->impl_->scene, args->geomID);
                   (*c->offer_fn)(data->slot, static_cast<int>(args->primID));
                   if (!*c->best) return false;
                   // shrink the search to the best exact distance so far (padded)
@@ -251,8 +255,7 @@ void EmbreeGeometry::OverlapSphere(
   rtcPointQuery(impl_->scene, &q, &pctx,
                 [](RTCPointQueryFunctionArguments* args) -> bool {
                   auto* c = static_cast<Ctx*>(args->userPtr);
-                  const auto* data = static_cast<const UserData*>(
-                      rtcGetGeometryUserData(rtcGetGeometry(c->self->impl_->scene, args->geomID)));
+                  const UserData* data = DataOf(c->self->impl_->scene, args->geomID);
                   if (shapes::Closest(data->shape(), static_cast<int>(args->primID), c->centre).distance <=
                       c->radius) {
                     c->hits->push_back(data->slot);

@@ -22,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_support.h"
 #include "choreo/core/plugin_registry.h"
 #include "choreo/core/world.h"
 
@@ -397,16 +398,9 @@ class RatioReporter : public benchmark::ConsoleReporter {
     ConsoleReporter::ReportRuns(runs);
     for (const Run& run : runs) {
       if (run.error_occurred) continue;
-      Timing& t = timings_[run.run_name.function_name][run.run_name.args];
-      const Figure f{ToSeconds(run.GetAdjustedCPUTime(), run.time_unit),
-                     ToSeconds(run.GetAdjustedRealTime(), run.time_unit)};
-      if (run.run_type == Run::RT_Iteration) {
-        // a single run stands for both until the aggregates of its repetitions arrive
-        if (!t.aggregated) t.min = t.median = f;
-      } else if (run.aggregate_name == "min" || run.aggregate_name == "median") {
-        (run.aggregate_name == "min" ? t.min : t.median) = f;
-        t.aggregated = true;
-      }
+      timings_[run.run_name.function_name][run.run_name.args].Take(
+          run, Figure{ToSeconds(run.GetAdjustedCPUTime(), run.time_unit),
+                      ToSeconds(run.GetAdjustedRealTime(), run.time_unit)});
     }
   }
 
@@ -455,23 +449,7 @@ class RatioReporter : public benchmark::ConsoleReporter {
   struct Figure {
     double cpu = 0.0, real = 0.0;  // seconds per iteration
   };
-  struct Timing {
-    Figure min, median;
-    bool aggregated = false;
-  };
-  static double ToSeconds(double value, benchmark::TimeUnit unit) {
-    switch (unit) {
-      case benchmark::kNanosecond:
-        return value * 1e-9;
-      case benchmark::kMicrosecond:
-        return value * 1e-6;
-      case benchmark::kMillisecond:
-        return value * 1e-3;
-      case benchmark::kSecond:
-        return value;
-    }
-    return value;
-  }
+  using Timing = MinMedian<Figure>;
   // function name → argument text → time
   std::map<std::string, std::map<std::string, Timing>> timings_;
 };

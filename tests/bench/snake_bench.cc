@@ -20,6 +20,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include "bench_support.h"
 #include "choreo/core/world.h"
 
 namespace choreo {
@@ -394,14 +395,7 @@ class SnakeRatioReporter : public benchmark::ConsoleReporter {
       std::string name = run.run_name.function_name;
       name = name.substr(name.rfind(':') == std::string::npos ? 0 : name.rfind(':') + 1);
       if (name != "BM_KernelSnake" && name != "BM_HandLoopSnake") continue;
-      Timing& t = timings_[name];
-      const double cpu = ToSeconds(run.GetAdjustedCPUTime(), run.time_unit);
-      if (run.run_type == Run::RT_Iteration) {
-        if (!t.aggregated) t.min = t.median = cpu;
-      } else if (run.aggregate_name == "min" || run.aggregate_name == "median") {
-        (run.aggregate_name == "min" ? t.min : t.median) = cpu;
-        t.aggregated = true;
-      }
+      timings_[name].Take(run, bench::ToSeconds(run.GetAdjustedCPUTime(), run.time_unit));
     }
   }
 
@@ -433,23 +427,7 @@ class SnakeRatioReporter : public benchmark::ConsoleReporter {
   }
 
  private:
-  struct Timing {
-    double min = 0.0, median = 0.0;  // CPU seconds per step
-    bool aggregated = false;
-  };
-  static double ToSeconds(double value, benchmark::TimeUnit unit) {
-    switch (unit) {
-      case benchmark::kNanosecond:
-        return value * 1e-9;
-      case benchmark::kMicrosecond:
-        return value * 1e-6;
-      case benchmark::kMillisecond:
-        return value * 1e-3;
-      case benchmark::kSecond:
-        return value;
-    }
-    return value;
-  }
+  using Timing = bench::MinMedian<double>;  // CPU seconds per step
   std::map<std::string, Timing> timings_;
 };
 

@@ -1,0 +1,43 @@
+// What the benchmark programs share: time-unit conversion and the min/median of repetitions,
+// collected by their reporters to print kernel/baseline ratios measured in the same process.
+#pragma once
+
+#include <string>
+
+#include <benchmark/benchmark.h>
+
+namespace choreo::bench {
+
+/// A benchmark time value in its unit, in seconds.
+inline double ToSeconds(double value, benchmark::TimeUnit unit) {
+  switch (unit) {
+    case benchmark::kNanosecond:
+      return value * 1e-9;
+    case benchmark::kMicrosecond:
+      return value * 1e-6;
+    case benchmark::kMillisecond:
+      return value * 1e-3;
+    case benchmark::kSecond:
+      return value;
+  }
+  return value;
+}
+
+/// The minimum and median of a benchmark's repetitions; a single run stands for both until the
+/// aggregates of its repetitions arrive.
+template <class T>
+struct MinMedian {
+  T min{}, median{};
+  bool aggregated = false;
+  void Take(const benchmark::BenchmarkReporter::Run& run, const T& value) {
+    using Run = benchmark::BenchmarkReporter::Run;
+    if (run.run_type == Run::RT_Iteration) {
+      if (!aggregated) min = median = value;
+    } else if (run.aggregate_name == "min" || run.aggregate_name == "median") {
+      (run.aggregate_name == "min" ? min : median) = value;
+      aggregated = true;
+    }
+  }
+};
+
+}  // namespace choreo::bench
