@@ -199,46 +199,54 @@ void RenderOutput::Attach(core::World& world) {
   world.SetFrameCallback(options_.speed / options_.fps, [this](core::World& w) { return Frame(w); });
 }
 
+sdk::Camera FrameCamera(core::World& world, const sdk::DrawList& draw) {
+  // frame every bounded primitive from above and to the side
+  glm::dvec3 lo(1e300), hi(-1e300);
+  for (const sdk::Primitive& p : draw.primitives) {
+    if (p.type == sdk::PrimitiveType::kPlane || p.type == sdk::PrimitiveType::kLabel) continue;
+    const double r = std::max({p.radius, p.size.x, p.size.y, p.size.z});
+    for (const glm::dvec3& q : {p.a, p.type == sdk::PrimitiveType::kSphere || p.type == sdk::PrimitiveType::kBox ? p.a : p.b}) {
+      lo = glm::min(lo, q - glm::dvec3(r));
+      hi = glm::max(hi, q + glm::dvec3(r));
+    }
+    for (const glm::dvec3& v : p.vertices) {
+      lo = glm::min(lo, v);
+      hi = glm::max(hi, v);
+    }
+  }
+  if (lo.x > hi.x) lo = hi = glm::dvec3(0.0);
+  // a creature in a large field: frame the first simulator, with room around it
+  const std::vector<core::ObjectInfo> objects = world.Objects();
+  for (uint32_t i = 0; i < objects.size(); ++i) {
+    if (objects[i].kind != CHOREO_KIND_SIMULATOR) continue;
+    auto pts = world.ReadProbe(i, "positions");
+    if (!pts.ok() || pts.value().data.empty()) break;
+    glm::dvec3 slo(1e300), shi(-1e300);
+    for (size_t k = 0; k + 2 < pts.value().data.size(); k += 3) {
+      const glm::dvec3 p(pts.value().data[k], pts.value().data[k + 1], pts.value().data[k + 2]);
+      slo = glm::min(slo, p);
+      shi = glm::max(shi, p);
+    }
+    const glm::dvec3 margin(0.4 * glm::length(shi - slo));
+    lo = glm::max(lo, slo - margin);
+    hi = glm::min(hi, shi + margin);
+    break;
+  }
+  const core::World::View& view = world.view();
+  const glm::dvec3 centre = 0.5 * (lo + hi);
+  const double radius = std::max(0.5, 0.5 * glm::length(hi - lo));
+  sdk::Camera camera;
+  camera.vertical_fov = view.vertical_fov;
+  camera.target = view.target.value_or(centre);
+  const double distance = 1.05 * radius / std::sin(0.5 * camera.vertical_fov);
+  camera.eye = view.eye.value_or(camera.target + distance * glm::normalize(glm::dvec3(0.55, -1.0, 0.6)));
+  return camera;
+}
+
 sdk::Camera RenderOutput::CameraFor(core::World& world, const sdk::DrawList& draw) {
   const core::World::View& view = world.view();
   if (!framed_) {
-    // frame every bounded primitive from above and to the side
-    glm::dvec3 lo(1e300), hi(-1e300);
-    for (const sdk::Primitive& p : draw.primitives) {
-      if (p.type == sdk::PrimitiveType::kPlane || p.type == sdk::PrimitiveType::kLabel) continue;
-      const double r = std::max({p.radius, p.size.x, p.size.y, p.size.z});
-      for (const glm::dvec3& q : {p.a, p.type == sdk::PrimitiveType::kSphere || p.type == sdk::PrimitiveType::kBox ? p.a : p.b}) {
-        lo = glm::min(lo, q - glm::dvec3(r));
-        hi = glm::max(hi, q + glm::dvec3(r));
-      }
-      for (const glm::dvec3& v : p.vertices) {
-        lo = glm::min(lo, v);
-        hi = glm::max(hi, v);
-      }
-    }
-    if (lo.x > hi.x) lo = hi = glm::dvec3(0.0);
-    // a creature in a large field: frame the first simulator, with room around it
-    for (uint32_t i = 0; i < world.Objects().size(); ++i) {
-      if (world.Objects()[i].kind != CHOREO_KIND_SIMULATOR) continue;
-      auto pts = world.ReadProbe(i, "positions");
-      if (!pts.ok() || pts.value().data.empty()) break;
-      glm::dvec3 slo(1e300), shi(-1e300);
-      for (size_t k = 0; k + 2 < pts.value().data.size(); k += 3) {
-        const glm::dvec3 p(pts.value().data[k], pts.value().data[k + 1], pts.value().data[k + 2]);
-        slo = glm::min(slo, p);
-        shi = glm::max(shi, p);
-      }
-      const glm::dvec3 margin(0.4 * glm::length(shi - slo));
-      lo = glm::max(lo, slo - margin);
-      hi = glm::min(hi, shi + margin);
-      break;
-    }
-    const glm::dvec3 centre = 0.5 * (lo + hi);
-    const double radius = std::max(0.5, 0.5 * glm::length(hi - lo));
-    camera_.vertical_fov = view.vertical_fov;
-    camera_.target = view.target.value_or(centre);
-    const double distance = 1.05 * radius / std::sin(0.5 * camera_.vertical_fov);
-    camera_.eye = view.eye.value_or(camera_.target + distance * glm::normalize(glm::dvec3(0.55, -1.0, 0.6)));
+    camera_ = FrameCamera(world, draw);
     offset_ = camera_.eye - camera_.target;
     framed_ = true;
   }

@@ -26,6 +26,11 @@ struct RenderOptions {
 /// Parses "WxH" (each side 16 to 8192); the error says what is wrong.
 sdk::Status ParseSize(const std::string& text, int& width, int& height);
 
+/// The camera a scene is seen from at first: the scene's World.camera() choices, else a view from
+/// above and to the side that fits the draw list's bounded primitives (or, in a large field, the
+/// first simulator with room around it).
+sdk::Camera FrameCamera(core::World& world, const sdk::DrawList& draw);
+
 /// Writes an RGBA image as PNG; the error names the path.
 sdk::Status WritePng(const std::string& path, const sdk::Image& image);
 

@@ -1,10 +1,7 @@
 // ViewerSession over a world (see view_session.h).
 #include "view_session.h"
 
-#include <algorithm>
-#include <cmath>
-
-#include <glm/geometric.hpp>
+#include "render_output.h"
 
 namespace choreo::app {
 
@@ -58,21 +55,7 @@ void ViewSession::BuildDrawList(sdk::DrawList& out) { world_.BuildDrawList(out);
 sdk::Camera ViewSession::SceneCamera() {
   sdk::DrawList draw;
   world_.BuildDrawList(draw);
-  glm::dvec3 lo(1e300), hi(-1e300);
-  for (const sdk::Primitive& p : draw.primitives) {
-    if (p.type == sdk::PrimitiveType::kPlane || p.type == sdk::PrimitiveType::kLabel) continue;
-    lo = glm::min(lo, glm::min(p.a, p.b) - glm::dvec3(p.radius));
-    hi = glm::max(hi, glm::max(p.a, p.b) + glm::dvec3(p.radius));
-  }
-  if (lo.x > hi.x) lo = hi = glm::dvec3(0.0);
-  const core::World::View& view = world_.view();
-  sdk::Camera cam;
-  cam.vertical_fov = view.vertical_fov;
-  cam.target = view.target.value_or(0.5 * (lo + hi));
-  const double radius = std::max(0.5, 0.5 * glm::length(hi - lo));
-  cam.eye = view.eye.value_or(cam.target + 1.05 * radius / std::sin(0.5 * cam.vertical_fov) *
-                                               glm::normalize(glm::dvec3(0.55, -1.0, 0.6)));
-  return cam;
+  return FrameCamera(world_, draw);
 }
 
 std::vector<sdk::ViewedObject> ViewSession::Objects() {
