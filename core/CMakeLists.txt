@@ -3,6 +3,7 @@ add_library(choreo_core SHARED
   src/detached.cc include/choreo/core/detached.h
   src/geometry_service.cc src/geometry_service.h
   src/log.cc
+  src/mjcf_import.cc src/mjcf_import.h
   src/param_validation.cc
   src/plugin_registry.cc
   src/recorder.cc src/recorder.h
@@ -19,6 +20,10 @@ if(CHOREO_WITH_EMBREE)
   target_sources(choreo_core PRIVATE src/embree_geometry.cc src/embree_geometry.h)
   target_link_libraries(choreo_core PRIVATE embree)
   target_compile_definitions(choreo_core PRIVATE CHOREO_HAVE_EMBREE=1)
+endif()
+if(CHOREO_WITH_MUJOCO)
+  target_link_libraries(choreo_core PRIVATE choreo_mujoco)
+  target_compile_definitions(choreo_core PRIVATE CHOREO_HAVE_MUJOCO=1)
 endif()
 target_include_directories(choreo_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

@@ -1,22 +1,29 @@
 # libchoreo_sdk.so: the only library a plugin links (STYLE.md §1).
 set(CHOREO_SDK_HEADERS
-  include/choreo/sdk/assert.h include/choreo/sdk/controller.h include/choreo/sdk/draw_list.h
+  include/choreo/sdk/assert.h include/choreo/sdk/bvh.h include/choreo/sdk/character.h
+  include/choreo/sdk/character_interface.h include/choreo/sdk/controller.h include/choreo/sdk/draw_list.h
   include/choreo/sdk/environment.h include/choreo/sdk/export.h include/choreo/sdk/geometry.h
-  include/choreo/sdk/host.h include/choreo/sdk/integrator.h include/choreo/sdk/motion.h
+  include/choreo/sdk/host.h include/choreo/sdk/integrator.h include/choreo/sdk/kinematics.h include/choreo/sdk/motion.h
   include/choreo/sdk/motion_filter.h include/choreo/sdk/object.h include/choreo/sdk/params.h
   include/choreo/sdk/plugin.h include/choreo/sdk/plugin_abi.h include/choreo/sdk/renderer.h
   include/choreo/sdk/simulator.h include/choreo/sdk/state.h include/choreo/sdk/status.h
   include/choreo/sdk/version.h include/choreo/sdk/viewer.h)
 set(CHOREO_SDK_HEADERS ${CHOREO_SDK_HEADERS} PARENT_SCOPE)
 
-add_library(choreo_sdk SHARED src/sdk.cc ${CHOREO_SDK_HEADERS})
+add_library(choreo_sdk SHARED src/sdk.cc
+  src/builtin_characters.cc   # the human and the reference rigs
+  src/bvh.cc                  # BVH read/write, Euler <-> quaternion joints, LoadCharacter
+  src/character.cc            # CharacterModel validation and layout
+  src/character_interface.cc  # the probes and actions every character simulator shares
+  src/kinematics.cc           # double instantiations of kinematics.h
+  ${CHOREO_SDK_HEADERS})
 add_library(choreo::sdk ALIAS choreo_sdk)
 set_target_properties(choreo_sdk PROPERTIES EXPORT_NAME sdk VERSION ${PROJECT_VERSION}
   SOVERSION ${PROJECT_VERSION_MAJOR})
 target_include_directories(choreo_sdk PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(choreo_sdk PUBLIC glm::glm PRIVATE choreo_flags)
+target_link_libraries(choreo_sdk PUBLIC glm::glm Eigen3::Eigen PRIVATE choreo_flags)
 target_compile_features(choreo_sdk PUBLIC cxx_std_20)
 # ABI-relevant definitions are PUBLIC: they feed CHOREO_BUILD_TAG of host and plugins alike
 if(CHOREO_ENABLE_ASSERTS)

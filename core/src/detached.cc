@@ -6,6 +6,7 @@
 #include "choreo/sdk/motion_filter.h"
 #include "choreo/sdk/renderer.h"
 #include "geometry_service.h"
+#include "mjcf_import.h"
 
 namespace choreo::core {
 
@@ -24,6 +25,9 @@ class DetachedHost final : public sdk::Host {
   sdk::Object* Lookup(const sdk::ObjectRef&) override { return nullptr; }
   glm::dvec3 Gravity() const override { return {0.0, 0.0, -9.81}; }
   double TimeStep() const override { return 0.0; }
+  sdk::Status ImportCharacter(std::string_view path, sdk::CharacterModel& out) override {
+    return ImportMjcf(path, out);
+  }
 
  private:
   BruteForceGeometry geometry_;

@@ -18,6 +18,7 @@
 #include "choreo/sdk/integrator.h"
 #include "choreo/sdk/simulator.h"
 #include "geometry_service.h"
+#include "mjcf_import.h"
 #include "recorder.h"
 #include "thread_pool.h"
 
@@ -99,6 +100,9 @@ class ObjectHost final : public sdk::Host {
   sdk::Object* Lookup(const sdk::ObjectRef& ref) override;
   glm::dvec3 Gravity() const override;
   double TimeStep() const override;
+  sdk::Status ImportCharacter(std::string_view path, sdk::CharacterModel& out) override {
+    return ImportMjcf(path, out);
+  }
 
  private:
   World::Impl* world_;

@@ -12,6 +12,7 @@
 namespace choreo::sdk {
 
 class Object;
+struct CharacterModel;
 
 /// Severity of a log line.
 enum class LogLevel : int { kDebug, kInfo, kWarning, kError };
@@ -59,6 +60,10 @@ class CHOREO_SDK_API Host {
   virtual glm::dvec3 Gravity() const = 0;
   /// The world's time step, s.
   virtual double TimeStep() const = 0;
+  /// The kernel's character import service: reads an MJCF file with MuJoCo's own parser into
+  /// `out` (validated). The error names the file and passes MuJoCo's message on. Hosts built
+  /// without MuJoCo return an error saying so.
+  virtual Status ImportCharacter(std::string_view path, CharacterModel& out);
 };
 
 }  // namespace choreo::sdk

@@ -1,0 +1,99 @@
+// BVH motion files: an exact reader and writer, and conversions between a BVH skeleton and a
+// CharacterModel + CharacterMotion (Euler joints), and between Euler and quaternion joints.
+#pragma once
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "choreo/sdk/character.h"
+#include "choreo/sdk/export.h"
+#include "choreo/sdk/status.h"
+
+namespace choreo::sdk {
+
+class Host;
+
+/// One BVH channel.
+enum class BvhChannel : int { kXposition, kYposition, kZposition, kXrotation, kYrotation, kZrotation };
+
+/// A ROOT, JOINT or End Site of the hierarchy, in file order (parents first).
+struct BvhJoint {
+  std::string name;  ///< End Sites are named "<parent>_end" (they have no name in the file)
+  int parent = -1;
+  bool end_site = false;
+  Eigen::Vector3d offset = Eigen::Vector3d::Zero();  ///< in the file's units
+  std::vector<BvhChannel> channels;                  ///< in file order; empty for End Sites
+};
+
+/// A BVH file as read: the hierarchy and the channel values exactly as written.
+struct BvhFile {
+  std::vector<BvhJoint> joints;
+  double frame_time = 1.0 / 30.0;  ///< s
+  std::vector<double> values;      ///< frame_count × channel_count, row-major, degrees / file units
+  size_t channel_count() const;
+  size_t frame_count() const;
+};
+
+/// Parses BVH text. Errors name `source_name`, the line, what was expected and what was found (a
+/// truncated file, a channel count that disagrees with the hierarchy, a bad number).
+CHOREO_SDK_API Result<BvhFile> ParseBvh(std::string_view text, std::string_view source_name);
+/// Reads a BVH file (ParseBvh on its contents; a missing file is an error naming it).
+CHOREO_SDK_API Result<BvhFile> ReadBvh(const std::string& path);
+/// Writes BVH text. Every number is written with the fewest digits that read back to the same
+/// double, so ParseBvh(WriteBvhText(f)) reproduces every channel value exactly.
+CHOREO_SDK_API std::string WriteBvhText(const BvhFile& file);
+CHOREO_SDK_API Status WriteBvh(const BvhFile& file, const std::string& path);
+
+/// How a BVH skeleton becomes a character.
+struct BvhImportOptions {
+  double scale = 0.01;      ///< file units to metres (BVH files are usually in centimetres)
+  bool y_up = true;         ///< the file is Y-up; the root frame is turned so that +Y maps to +Z
+  double density = 1000.0;  ///< kg/m³ of the capsules that give each bone its mass
+  double radius_ratio = 0.12;  ///< capsule radius as a fraction of the bone length (≥ 0.02 m)
+};
+
+/// A character built from a BVH file, with its motion (radians, metres).
+struct BvhCharacter {
+  CharacterModel model;
+  CharacterMotion motion;
+};
+
+/// The ROOT (three position and three rotation channels) becomes a free_euler joint; a JOINT with
+/// three rotation channels an euler3 joint in its channel order, with one a revolute joint, with
+/// none a fixed joint. Other channel sets (positions below the root, two rotations) are refused
+/// with a message naming the joint. Each body's mass comes from capsules along its bones (to its
+/// children or End Site); contact points sit at the bone tips of bodies without children.
+CHOREO_SDK_API Result<BvhCharacter> BvhToCharacter(const BvhFile& file,
+                                                   const BvhImportOptions& options = {});
+/// The inverse: a character with only fixed, euler3 and free_euler joints, and its motion, as a
+/// BVH file (degrees, file units = metres / options.scale).
+CHOREO_SDK_API Result<BvhFile> CharacterToBvh(const CharacterModel& model,
+                                              const CharacterMotion& motion,
+                                              const BvhImportOptions& options = {});
+
+/// Replaces every euler3 joint by a ball joint and every free_euler by a free joint, converting
+/// the motion frame by frame.
+CHOREO_SDK_API BvhCharacter ToQuaternionJoints(const CharacterModel& model,
+                                               const CharacterMotion& motion);
+/// The inverse of ToQuaternionJoints: `euler_model` says which joints were Euler and in which
+/// order; each frame's angles are the solution nearest the previous frame's (the first frame's
+/// nearest zero), so continuous motions stay continuous.
+CHOREO_SDK_API CharacterMotion ToEulerJoints(const CharacterModel& quaternion_model,
+                                             const CharacterMotion& motion,
+                                             const CharacterModel& euler_model);
+
+/// Euler angles (axes applied intrinsically in order) ↔ quaternion (w, x, y, z).
+CHOREO_SDK_API Eigen::Quaterniond EulerToQuaternion(const std::array<Eigen::Vector3d, 3>& axes,
+                                                    const Eigen::Vector3d& angles);
+/// The angles nearest `hint` that give `q` (for axes that are a permutation of x, y, z).
+CHOREO_SDK_API Eigen::Vector3d QuaternionToEuler(const std::array<Eigen::Vector3d, 3>& axes,
+                                                 const Eigen::Quaterniond& q,
+                                                 const Eigen::Vector3d& hint);
+
+/// Loads the character a `model=` parameter names: a built-in name, a .bvh file (its first
+/// frame's pose is not applied; the motion is dropped) or an MJCF .xml file (through
+/// host.ImportCharacter). Errors name the parameter's value and what is allowed.
+CHOREO_SDK_API Result<CharacterModel> LoadCharacter(Host& host, std::string_view model);
+
+}  // namespace choreo::sdk

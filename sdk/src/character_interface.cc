@@ -1,0 +1,2 @@
+// placeholder: being written
+#include "choreo/sdk/character_interface.h"
