@@ -19,6 +19,10 @@ add_executable(choreo_unit_tests
   core/plugin_registry_test.cc
   core/recorder_test.cc
   core/world_test.cc
+  core/mjcf_import_test.cc
+  sdk/builtin_characters_test.cc
+  sdk/bvh_test.cc
+  sdk/kinematics_test.cc
   sdk/params_test.cc)
 target_link_libraries(choreo_unit_tests PRIVATE choreo::core choreo_conformance choreo_flags
   GTest::gtest_main GTest::gmock)
@@ -31,7 +35,19 @@ if(CHOREO_WITH_EMBREE)
   target_link_libraries(choreo_unit_tests PRIVATE embree)
   target_compile_definitions(choreo_unit_tests PRIVATE CHOREO_HAVE_EMBREE=1)
 endif()
+if(CHOREO_WITH_MUJOCO)
+  # the MJCF import is checked against MuJoCo's own forward kinematics
+  target_link_libraries(choreo_unit_tests PRIVATE choreo_mujoco)
+  target_compile_definitions(choreo_unit_tests PRIVATE CHOREO_HAVE_MUJOCO=1
+    CHOREO_MUJOCO_MODEL_DIR="/usr/share/mujoco/model")
+endif()
+if(CHOREO_WITH_CERES)
+  # kinematics instantiated with ceres::Jet (header-only use)
+  target_link_libraries(choreo_unit_tests PRIVATE Ceres::ceres)
+  target_compile_definitions(choreo_unit_tests PRIVATE CHOREO_HAVE_CERES=1)
+endif()
 target_compile_definitions(choreo_unit_tests PRIVATE
+  CHOREO_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
   CHOREO_TEST_PLUGIN_DIR="${CHOREO_TEST_PLUGIN_DIR}"
   CHOREO_BUILD_PLUGIN_DIR="${CHOREO_PLUGIN_OUTPUT_DIR}")
 add_dependencies(choreo_unit_tests choreo_test_plugins choreo_integrators choreo_particles
