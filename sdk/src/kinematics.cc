@@ -6,10 +6,10 @@ namespace choreo::sdk {
 template void ForwardKinematics<double>(const CharacterModel&, const double*, Kinematics<double>&);
 template void BodyVelocities<double>(const CharacterModel&, const Kinematics<double>&,
                                      const double*, std::vector<BodyVelocity<double>>&);
-template Vec3<double> CenterOfMass<double>(const CharacterModel&, const Kinematics<double>&);
-template Vec3<double> LinearMomentum<double>(const CharacterModel&, const Kinematics<double>&,
+template Vector3T<double> CenterOfMass<double>(const CharacterModel&, const Kinematics<double>&);
+template Vector3T<double> LinearMomentum<double>(const CharacterModel&, const Kinematics<double>&,
                                              const std::vector<BodyVelocity<double>>&);
-template Vec3<double> AngularMomentum<double>(const CharacterModel&, const Kinematics<double>&,
+template Vector3T<double> AngularMomentum<double>(const CharacterModel&, const Kinematics<double>&,
                                               const std::vector<BodyVelocity<double>>&);
 template void PointJacobian<double>(const CharacterModel&, const Kinematics<double>&, int,
                                     const Eigen::Vector3d&,

@@ -7,9 +7,33 @@
 #include "choreo/sdk/character.h"
 #include "choreo/sdk/draw_list.h"
 #include "choreo/sdk/export.h"
+#include "choreo/sdk/params.h"
 #include "choreo/sdk/state.h"
 
 namespace choreo::sdk {
+
+/// The parameters every character simulator takes, first in its schema, so that a scene switches
+/// engines by changing the type id only.
+#define CHOREO_CHARACTER_PARAMS                                                                    \
+  ::choreo::sdk::String("model", "human",                                                          \
+                        "A built-in character (human, rig_hinge, rig_arm2, rig_torso_arm), a .bvh " \
+                        "file or an MJCF .xml file."),                                             \
+      ::choreo::sdk::Vec3("position", "m", "(0, 0, 0)", ::choreo::sdk::kAnyReal,                   \
+                          "Added to the root's neutral position (free and free_euler roots)."),    \
+      ::choreo::sdk::Real("yaw", "rad", 0.0, {-10.0, 10.0},                                        \
+                          "Turns a free root about +z before the start."),                         \
+      ::choreo::sdk::RealList("q0", "1", "[]", ::choreo::sdk::kAnyReal,                            \
+                              "Initial coordinates (nq values; [] = the neutral pose, moved by "   \
+                              "position and yaw)."),                                               \
+      ::choreo::sdk::RealList("qdot0", "1", "[]", ::choreo::sdk::kAnyReal,                         \
+                              "Initial velocities (nv values; [] = at rest)."),                    \
+      ::choreo::sdk::Bool("ground_contact", true,                                                  \
+                          "The contact points touch the ground plane z = 0.")
+
+/// The initial state the CHOREO_CHARACTER_PARAMS describe; the error names the parameter, the
+/// length given and the length the model needs.
+CHOREO_SDK_API Status InitialCharacterState(const CharacterModel& model, const Params& params,
+                                            std::vector<double>& q0, std::vector<double>& v0);
 
 /// Adds the probes `q` (nq), `qdot` (nv), `center_of_mass`, `linear_momentum`,
 /// `angular_momentum` (about the centre of mass), `body_positions` (bodies × 3), `contact_heights`

@@ -20,22 +20,22 @@
 namespace choreo::sdk {
 
 template <class T>
-using Vec3 = Eigen::Matrix<T, 3, 1>;
+using Vector3T = Eigen::Matrix<T, 3, 1>;
 template <class T>
-using Mat3 = Eigen::Matrix<T, 3, 3>;
+using Matrix3T = Eigen::Matrix<T, 3, 3>;
 
 /// A rigid transform: world = R·local + p.
 template <class T>
 struct Pose {
-  Mat3<T> R = Mat3<T>::Identity();
-  Vec3<T> p = Vec3<T>::Zero();
+  Matrix3T<T> R = Matrix3T<T>::Identity();
+  Vector3T<T> p = Vector3T<T>::Zero();
 };
 
 /// World poses of every body frame and the world axis of every velocity, at one configuration.
 template <class T>
 struct Kinematics {
   std::vector<Pose<T>> body;       ///< per body: its frame (at its joint) in the world
-  std::vector<Vec3<T>> axis;       ///< per velocity: world axis (unit)
+  std::vector<Vector3T<T>> axis;       ///< per velocity: world axis (unit)
   std::vector<char> rotational;    ///< per velocity: 1 = turns about axis, 0 = slides along it
   std::vector<int> velocity_body;  ///< per velocity: the body whose joint owns it
 };
@@ -43,19 +43,19 @@ struct Kinematics {
 /// World-frame velocity of one body: angular velocity and the velocity of the body frame's origin.
 template <class T>
 struct BodyVelocity {
-  Vec3<T> omega = Vec3<T>::Zero();
-  Vec3<T> v = Vec3<T>::Zero();
+  Vector3T<T> omega = Vector3T<T>::Zero();
+  Vector3T<T> v = Vector3T<T>::Zero();
 };
 
 namespace detail {
 
 template <class T>
-Mat3<T> AxisAngle(const Eigen::Vector3d& axis, const T& angle) {
+Matrix3T<T> AxisAngle(const Eigen::Vector3d& axis, const T& angle) {
   using std::cos;
   using std::sin;
   const T c = cos(angle), s = sin(angle), t = T(1.0) - c;
   const T x = T(axis.x()), y = T(axis.y()), z = T(axis.z());
-  Mat3<T> R;
+  Matrix3T<T> R;
   R << t * x * x + c, t * x * y - s * z, t * x * z + s * y,  //
       t * x * y + s * z, t * y * y + c, t * y * z - s * x,   //
       t * x * z - s * y, t * y * z + s * x, t * z * z + c;
@@ -65,11 +65,11 @@ Mat3<T> AxisAngle(const Eigen::Vector3d& axis, const T& angle) {
 /// Rotation of a quaternion (w, x, y, z), normalised first (so an optimizer may leave the unit
 /// sphere without changing the pose).
 template <class T>
-Mat3<T> QuaternionMatrix(const T* q) {
+Matrix3T<T> QuaternionMatrix(const T* q) {
   using std::sqrt;
   const T n = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
   const T w = q[0] / n, x = q[1] / n, y = q[2] / n, z = q[3] / n;
-  Mat3<T> R;
+  Matrix3T<T> R;
   R << T(1) - T(2) * (y * y + z * z), T(2) * (x * y - w * z), T(2) * (x * z + w * y),  //
       T(2) * (x * y + w * z), T(1) - T(2) * (x * x + z * z), T(2) * (y * z - w * x),   //
       T(2) * (x * z - w * y), T(2) * (y * z + w * x), T(1) - T(2) * (x * x + y * y);
@@ -77,11 +77,11 @@ Mat3<T> QuaternionMatrix(const T* q) {
 }
 
 template <class T>
-Mat3<T> Cast(const Eigen::Matrix3d& m) {
+Matrix3T<T> Cast(const Eigen::Matrix3d& m) {
   return m.template cast<T>();
 }
 template <class T>
-Vec3<T> Cast(const Eigen::Vector3d& v) {
+Vector3T<T> Cast(const Eigen::Vector3d& v) {
   return v.template cast<T>();
 }
 
@@ -104,9 +104,9 @@ void ForwardKinematics(const CharacterModel& model, const T* q, Kinematics<T>& o
     const T* qb = q + model.q_index[b];
     const int v0 = model.v_index[b];
     // the joint frame before the joint moves it
-    const Mat3<T> R0 = parent.R * detail::Cast<T>(body.orientation.toRotationMatrix());
+    const Matrix3T<T> R0 = parent.R * detail::Cast<T>(body.orientation.toRotationMatrix());
     Pose<T>& pose = out.body[b];
-    auto set_axis = [&](int k, const Vec3<T>& a, bool rot) {
+    auto set_axis = [&](int k, const Vector3T<T>& a, bool rot) {
       out.axis[static_cast<size_t>(v0 + k)] = a;
       out.rotational[static_cast<size_t>(v0 + k)] = rot ? 1 : 0;
       out.velocity_body[static_cast<size_t>(v0 + k)] = static_cast<int>(b);
@@ -122,7 +122,7 @@ void ForwardKinematics(const CharacterModel& model, const T* q, Kinematics<T>& o
         set_axis(0, R0 * detail::Cast<T>(joint.axis), true);
         break;
       case JointType::kPrismatic: {
-        const Vec3<T> a = R0 * detail::Cast<T>(joint.axis);
+        const Vector3T<T> a = R0 * detail::Cast<T>(joint.axis);
         pose.R = R0;
         pose.p = parent.p + parent.R * detail::Cast<T>(body.offset) + a * qb[0];
         set_axis(0, a, false);
@@ -135,17 +135,17 @@ void ForwardKinematics(const CharacterModel& model, const T* q, Kinematics<T>& o
         break;
       case JointType::kEuler3:
       case JointType::kFreeEuler: {
-        Vec3<T> origin = parent.p + parent.R * detail::Cast<T>(body.offset);
+        Vector3T<T> origin = parent.p + parent.R * detail::Cast<T>(body.offset);
         int k0 = 0;
         if (joint.type == JointType::kFreeEuler) {
           for (int k = 0; k < 3; ++k) {
-            const Vec3<T> a = R0.col(k);
+            const Vector3T<T> a = R0.col(k);
             origin += a * qb[k];
             set_axis(k, a, false);
           }
           k0 = 3;
         }
-        Mat3<T> R = R0;
+        Matrix3T<T> R = R0;
         for (int k = 0; k < 3; ++k) {
           const Eigen::Vector3d& ak = joint.axes[static_cast<size_t>(k)];
           set_axis(k0 + k, R * detail::Cast<T>(ak), true);
@@ -158,7 +158,7 @@ void ForwardKinematics(const CharacterModel& model, const T* q, Kinematics<T>& o
       case JointType::kFree:
         // q holds the body's position and orientation in the parent frame directly (MuJoCo's
         // qpos); offset and orientation only give the neutral values.
-        pose.p = parent.p + parent.R * Vec3<T>(qb[0], qb[1], qb[2]);
+        pose.p = parent.p + parent.R * Vector3T<T>(qb[0], qb[1], qb[2]);
         pose.R = parent.R * detail::QuaternionMatrix(qb + 3);
         for (int k = 0; k < 3; ++k) set_axis(k, parent.R.col(k), false);
         for (int k = 0; k < 3; ++k) set_axis(3 + k, pose.R.col(k), true);
@@ -186,7 +186,7 @@ void BodyVelocities(const CharacterModel& model, const Kinematics<T>& kin, const
     BodyVelocity<T> bv;
     if (body.parent >= 0) {
       const BodyVelocity<T>& pv = out[static_cast<size_t>(body.parent)];
-      const Vec3<T> r = kin.body[b].p - kin.body[static_cast<size_t>(body.parent)].p;
+      const Vector3T<T> r = kin.body[b].p - kin.body[static_cast<size_t>(body.parent)].p;
       bv.omega = pv.omega;
       bv.v = pv.v + pv.omega.cross(r);
     }
@@ -206,15 +206,15 @@ void BodyVelocities(const CharacterModel& model, const Kinematics<T>& kin, const
 
 /// World position of a point fixed in a body.
 template <class T>
-Vec3<T> PointPosition(const Kinematics<T>& kin, int body, const Eigen::Vector3d& local) {
+Vector3T<T> PointPosition(const Kinematics<T>& kin, int body, const Eigen::Vector3d& local) {
   const Pose<T>& pose = kin.body[static_cast<size_t>(body)];
   return pose.p + pose.R * detail::Cast<T>(local);
 }
 
 /// The whole character's centre of mass, world frame.
 template <class T>
-Vec3<T> CenterOfMass(const CharacterModel& model, const Kinematics<T>& kin) {
-  Vec3<T> sum = Vec3<T>::Zero();
+Vector3T<T> CenterOfMass(const CharacterModel& model, const Kinematics<T>& kin) {
+  Vector3T<T> sum = Vector3T<T>::Zero();
   double mass = 0.0;
   for (size_t b = 0; b < model.bodies.size(); ++b) {
     const Body& body = model.bodies[b];
@@ -222,18 +222,18 @@ Vec3<T> CenterOfMass(const CharacterModel& model, const Kinematics<T>& kin) {
     sum += PointPosition(kin, static_cast<int>(b), body.com) * T(body.mass);
     mass += body.mass;
   }
-  return mass > 0.0 ? Vec3<T>(sum / T(mass)) : sum;
+  return mass > 0.0 ? Vector3T<T>(sum / T(mass)) : sum;
 }
 
 /// Linear momentum Σ m_b ċ_b, kg·m/s.
 template <class T>
-Vec3<T> LinearMomentum(const CharacterModel& model, const Kinematics<T>& kin,
+Vector3T<T> LinearMomentum(const CharacterModel& model, const Kinematics<T>& kin,
                        const std::vector<BodyVelocity<T>>& vel) {
-  Vec3<T> P = Vec3<T>::Zero();
+  Vector3T<T> P = Vector3T<T>::Zero();
   for (size_t b = 0; b < model.bodies.size(); ++b) {
     const Body& body = model.bodies[b];
     if (body.mass <= 0.0) continue;
-    const Vec3<T> r = kin.body[b].R * detail::Cast<T>(body.com);
+    const Vector3T<T> r = kin.body[b].R * detail::Cast<T>(body.com);
     P += (vel[b].v + vel[b].omega.cross(r)) * T(body.mass);
   }
   return P;
@@ -241,19 +241,19 @@ Vec3<T> LinearMomentum(const CharacterModel& model, const Kinematics<T>& kin,
 
 /// Angular momentum about the centre of mass: Σ R I Rᵀ ω + m (c − C) × (ċ − Ċ), kg·m²/s.
 template <class T>
-Vec3<T> AngularMomentum(const CharacterModel& model, const Kinematics<T>& kin,
+Vector3T<T> AngularMomentum(const CharacterModel& model, const Kinematics<T>& kin,
                         const std::vector<BodyVelocity<T>>& vel) {
-  const Vec3<T> C = CenterOfMass(model, kin);
+  const Vector3T<T> C = CenterOfMass(model, kin);
   const double M = model.TotalMass();
-  const Vec3<T> Cdot = M > 0.0 ? Vec3<T>(LinearMomentum(model, kin, vel) / T(M)) : Vec3<T>::Zero();
-  Vec3<T> L = Vec3<T>::Zero();
+  const Vector3T<T> Cdot = M > 0.0 ? Vector3T<T>(LinearMomentum(model, kin, vel) / T(M)) : Vector3T<T>::Zero();
+  Vector3T<T> L = Vector3T<T>::Zero();
   for (size_t b = 0; b < model.bodies.size(); ++b) {
     const Body& body = model.bodies[b];
     if (body.mass <= 0.0) continue;
-    const Mat3<T>& R = kin.body[b].R;
-    const Vec3<T> r = R * detail::Cast<T>(body.com);
-    const Vec3<T> c = kin.body[b].p + r;
-    const Vec3<T> cdot = vel[b].v + vel[b].omega.cross(r);
+    const Matrix3T<T>& R = kin.body[b].R;
+    const Vector3T<T> r = R * detail::Cast<T>(body.com);
+    const Vector3T<T> c = kin.body[b].p + r;
+    const Vector3T<T> cdot = vel[b].v + vel[b].omega.cross(r);
     L += R * (detail::Cast<T>(body.inertia) * (R.transpose() * vel[b].omega));
     L += (c - C).cross(cdot - Cdot) * T(body.mass);
   }
@@ -265,14 +265,14 @@ template <class T>
 void PointJacobian(const CharacterModel& model, const Kinematics<T>& kin, int body,
                    const Eigen::Vector3d& local, Eigen::Matrix<T, 3, Eigen::Dynamic>& out) {
   out.setZero(3, model.nv);
-  const Vec3<T> x = PointPosition(kin, body, local);
+  const Vector3T<T> x = PointPosition(kin, body, local);
   for (int b = body; b >= 0; b = model.bodies[static_cast<size_t>(b)].parent) {
     const int v0 = model.v_index[static_cast<size_t>(b)];
     const int nv = JointNv(model.bodies[static_cast<size_t>(b)].joint.type);
     for (int k = 0; k < nv; ++k) {
       const size_t i = static_cast<size_t>(v0 + k);
       out.col(static_cast<Eigen::Index>(i)) =
-          kin.rotational[i] ? Vec3<T>(kin.axis[i].cross(x - kin.body[static_cast<size_t>(b)].p))
+          kin.rotational[i] ? Vector3T<T>(kin.axis[i].cross(x - kin.body[static_cast<size_t>(b)].p))
                             : kin.axis[i];
     }
   }
@@ -284,7 +284,7 @@ template <class T>
 void BodyJacobian(const CharacterModel& model, const Kinematics<T>& kin, int body,
                   Eigen::Matrix<T, 6, Eigen::Dynamic>& out) {
   out.setZero(6, model.nv);
-  const Vec3<T> x = kin.body[static_cast<size_t>(body)].p;
+  const Vector3T<T> x = kin.body[static_cast<size_t>(body)].p;
   for (int b = body; b >= 0; b = model.bodies[static_cast<size_t>(b)].parent) {
     const int v0 = model.v_index[static_cast<size_t>(b)];
     const int nv = JointNv(model.bodies[static_cast<size_t>(b)].joint.type);
@@ -314,11 +314,11 @@ extern template CHOREO_SDK_API void ForwardKinematics<double>(const CharacterMod
                                                Kinematics<double>&);
 extern template CHOREO_SDK_API void BodyVelocities<double>(const CharacterModel&, const Kinematics<double>&,
                                             const double*, std::vector<BodyVelocity<double>>&);
-extern template CHOREO_SDK_API Vec3<double> CenterOfMass<double>(const CharacterModel&, const Kinematics<double>&);
-extern template CHOREO_SDK_API Vec3<double> LinearMomentum<double>(const CharacterModel&,
+extern template CHOREO_SDK_API Vector3T<double> CenterOfMass<double>(const CharacterModel&, const Kinematics<double>&);
+extern template CHOREO_SDK_API Vector3T<double> LinearMomentum<double>(const CharacterModel&,
                                                     const Kinematics<double>&,
                                                     const std::vector<BodyVelocity<double>>&);
-extern template CHOREO_SDK_API Vec3<double> AngularMomentum<double>(const CharacterModel&,
+extern template CHOREO_SDK_API Vector3T<double> AngularMomentum<double>(const CharacterModel&,
                                                      const Kinematics<double>&,
                                                      const std::vector<BodyVelocity<double>>&);
 extern template CHOREO_SDK_API void PointJacobian<double>(const CharacterModel&, const Kinematics<double>&, int,
