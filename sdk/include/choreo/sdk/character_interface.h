@@ -30,6 +30,16 @@ namespace choreo::sdk {
       ::choreo::sdk::Bool("ground_contact", true,                                                  \
                           "The contact points touch the ground plane z = 0.")
 
+/// The ability of every character simulator (Object::As<CharacterAbility>()): its model, which
+/// controllers (PD, antagonistic actuators) and motion tools read.
+class CharacterAbility {
+ public:
+  static constexpr const char* kAbilityId = "choreo.ability.character";
+  virtual ~CharacterAbility() = default;
+  /// The simulated model; its q and v layout is the simulator's state layout.
+  virtual const CharacterModel& Model() const = 0;
+};
+
 /// The initial state the CHOREO_CHARACTER_PARAMS describe; the error names the parameter, the
 /// length given and the length the model needs.
 CHOREO_SDK_API Status InitialCharacterState(const CharacterModel& model, const Params& params,

@@ -1,0 +1,327 @@
+// choreo.articulated.character (see character.h).
+#include "character.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "choreo/sdk/bvh.h"
+#include "choreo/sdk/kinematics.h"
+
+namespace choreo::articulated {
+
+namespace {
+
+// aux state per contact point: the tangential spring's anchor (x, y, z on the plane) and whether
+// it is set (1) or not (0)
+constexpr int kAuxPerContact = 4;
+
+sdk::CharacterModel LoadOrThrow(const sdk::Params& params, sdk::Host& host) {
+  auto model = sdk::LoadCharacter(host, params.String("model"));
+  if (!model.ok()) throw sdk::Error("parameter 'model': " + model.status().message());
+  return std::move(model).value();
+}
+
+ContactSettings ContactFromParams(const sdk::Params& p) {
+  ContactSettings c;
+  c.ground = p.Bool("ground_contact");
+  c.stiffness = p.Real("contact_stiffness");
+  c.damping = p.Real("contact_damping");
+  c.friction_scale = p.Real("friction_scale");
+  c.joint_limits = p.Bool("joint_limits");
+  c.limit_stiffness = p.Real("limit_stiffness");
+  c.limit_damping = p.Real("limit_damping");
+  return c;
+}
+
+}  // namespace
+
+ArticulatedCharacter::ArticulatedCharacter(const sdk::Params& params, sdk::Host& host)
+    : ArticulatedCharacter(LoadOrThrow(params, host), ContactFromParams(params)) {
+  host_ = &host;
+  sdk::Status ok = sdk::InitialCharacterState(model_, params, q0_, v0_);
+  if (!ok.ok()) throw sdk::Error(ok.message());
+}
+
+ArticulatedCharacter::ArticulatedCharacter(sdk::CharacterModel model, const ContactSettings& contact)
+    : model_(std::move(model)), dyn_(model_), contact_(contact) {
+  const Eigen::VectorXd n = model_.NeutralQ();
+  q0_.assign(n.data(), n.data() + n.size());
+  v0_.assign(static_cast<size_t>(model_.nv), 0.0);
+  unactuated_ = model_.UnactuatedVelocities();
+  for (const sdk::ContactPoint& c : model_.contacts) contact_link_.push_back(dyn_.BodyLink(c.body));
+  tau_.assign(static_cast<size_t>(model_.nv), 0.0);
+  dyn_.Resize(ws_);
+}
+
+sdk::StateLayout ArticulatedCharacter::Layout() const {
+  return {model_.nq, model_.nv, static_cast<int32_t>(kAuxPerContact * model_.contacts.size())};
+}
+
+void ArticulatedCharacter::InitState(sdk::StateView state) const {
+  std::copy(q0_.begin(), q0_.end(), state.q.begin());
+  std::copy(v0_.begin(), v0_.end(), state.v.begin());
+  std::fill(state.aux.begin(), state.aux.end(), 0.0);
+}
+
+std::vector<sdk::CommandSlot> ArticulatedCharacter::CommandSlots() const {
+  return {{"torque", model_.nv, true, 0.0,
+           "Joint torques (N·m, or N on prismatic joints), one per velocity; the root's are "
+           "ignored."}};
+}
+
+sdk::Status ArticulatedCharacter::Prepare(sdk::PrepareContext& scene) {
+  (void)scene;
+  RefreshPlanes();
+  return sdk::Status::Ok();
+}
+
+void ArticulatedCharacter::OnRestore(sdk::ConstStateView state) {
+  (void)state;
+  RefreshPlanes();
+}
+
+void ArticulatedCharacter::AddPlane(const glm::dvec3& point, const glm::dvec3& normal,
+                                    double friction) {
+  planes_.push_back({Eigen::Vector3d(point.x, point.y, point.z),
+                     Eigen::Vector3d(normal.x, normal.y, normal.z).normalized(), friction});
+}
+
+void ArticulatedCharacter::RefreshPlanes() {
+  if (!host_ || !contact_.ground) return;
+  const sdk::GeometryService& geo = host_->Geometry();
+  if (geo.Version() == planes_version_) return;
+  planes_.clear();
+  geo.ForEach([&](sdk::ShapeId, const sdk::Shape& shape) {
+    if (shape.type == sdk::ShapeType::kPlane) {
+      AddPlane(shape.position, shape.axis, shape.friction);
+    }
+  });
+  planes_version_ = geo.Version();
+}
+
+void ArticulatedCharacter::JointForces(sdk::ConstStateView state, std::span<const double> commands,
+                                       double* tau) const {
+  const int nv = model_.nv;
+  for (int i = 0; i < nv; ++i) {
+    tau[i] = unactuated_[static_cast<size_t>(i)] || commands.empty() ? 0.0 : commands[static_cast<size_t>(i)];
+  }
+  for (size_t b = 0; b < model_.bodies.size(); ++b) {
+    const sdk::Joint& j = model_.bodies[b].joint;
+    const int v0 = model_.v_index[b], q0 = model_.q_index[b];
+    const int n = sdk::JointNv(j.type);
+    if (j.damping > 0.0) {
+      for (int k = 0; k < n; ++k) tau[v0 + k] -= j.damping * state.v[static_cast<size_t>(v0 + k)];
+    }
+    if (contact_.joint_limits && !j.lower.empty()) {
+      // revolute, prismatic and euler3 have q and v aligned one to one
+      for (int k = 0; k < n; ++k) {
+        const double x = state.q[static_cast<size_t>(q0 + k)];
+        const double xd = state.v[static_cast<size_t>(v0 + k)];
+        const double lo = j.lower[static_cast<size_t>(k)], hi = j.upper[static_cast<size_t>(k)];
+        double t = 0.0;
+        if (x < lo) t = contact_.limit_stiffness * (lo - x) - contact_.limit_damping * std::min(xd, 0.0);
+        if (x > hi) t = contact_.limit_stiffness * (hi - x) - contact_.limit_damping * std::max(xd, 0.0);
+        tau[v0 + k] += t;
+      }
+    }
+  }
+}
+
+void ArticulatedCharacter::ContactForces(sdk::ConstStateView state, DynamicsWorkspace& ws) const {
+  if (!contact_.ground || planes_.empty()) return;
+  for (size_t c = 0; c < model_.contacts.size(); ++c) {
+    const sdk::ContactPoint& cp = model_.contacts[c];
+    const int link = contact_link_[c];
+    const Eigen::Vector3d x = ws.p[static_cast<size_t>(link)] + ws.R[static_cast<size_t>(link)] * cp.position;
+    const double* anchor = state.aux.data() + kAuxPerContact * c;
+    for (const Plane& plane : planes_) {
+      const double depth = cp.radius - (x - plane.point).dot(plane.normal);
+      if (depth <= 0.0) continue;
+      const Eigen::Vector3d vel = dyn_.PointVelocity(ws, link, cp.position);
+      const double vn = vel.dot(plane.normal);
+      const double fn = std::max(0.0, contact_.stiffness * depth - contact_.damping * vn);
+      const Eigen::Vector3d touch = x - cp.radius * plane.normal;  // lowest point of the sphere
+      const Eigen::Vector3d vt = vel - vn * plane.normal;
+      Eigen::Vector3d ft = -contact_.damping * vt;
+      if (anchor[3] > 0.0) {
+        Eigen::Vector3d d = touch - Eigen::Vector3d(anchor[0], anchor[1], anchor[2]);
+        d -= d.dot(plane.normal) * plane.normal;
+        ft -= contact_.stiffness * d;
+      }
+      const double limit = plane.friction * contact_.friction_scale * fn;
+      const double len = ft.norm();
+      if (len > limit) ft *= limit / len;
+      dyn_.AddWorldForce(ws, link, touch, fn * plane.normal + ft);
+      break;  // one plane per contact point: the first it touches
+    }
+  }
+}
+
+void ArticulatedCharacter::Accelerations(const sdk::StepContext& ctx, sdk::ConstStateView state,
+                                         std::span<const double> commands,
+                                         std::span<double> out_a) {
+  dyn_.Kinematics(state.q.data(), state.v.data(), ws_);
+  ContactForces(state, ws_);
+  JointForces(state, commands, tau_.data());
+  dyn_.ForwardDynamics(tau_.data(), Eigen::Vector3d(ctx.gravity.x, ctx.gravity.y, ctx.gravity.z),
+                       ws_, out_a.data());
+}
+
+void ArticulatedCharacter::Integrate(std::span<double> q, std::span<const double> v,
+                                     double dt) const {
+  model_.Integrate(q.data(), v.data(), dt);
+}
+
+bool ArticulatedCharacter::Jacobian(const sdk::StepContext& ctx, sdk::ConstStateView state,
+                                    std::span<const double> commands, sdk::SparseTriplets& out_dadq,
+                                    sdk::SparseTriplets& out_dadv) {
+  // central differences of the ABA: nv is small (≤ a few hundred), and q is perturbed along the
+  // tangent space so quaternions stay on the manifold
+  const int nv = model_.nv;
+  out_dadq.Clear(nv, nv);
+  out_dadv.Clear(nv, nv);
+  std::vector<double> q(state.q.begin(), state.q.end()), v(state.v.begin(), state.v.end());
+  std::vector<double> ap(static_cast<size_t>(nv)), am(static_cast<size_t>(nv)), e(static_cast<size_t>(nv), 0.0);
+  const double h = 1e-6;
+  auto eval = [&](const std::vector<double>& qq, const std::vector<double>& vv, std::vector<double>& out) {
+    Accelerations(ctx, sdk::ConstStateView(qq, vv, state.aux), commands, out);
+  };
+  for (int j = 0; j < nv; ++j) {
+    e.assign(static_cast<size_t>(nv), 0.0);
+    e[static_cast<size_t>(j)] = 1.0;
+    std::vector<double> qp = q, qm = q;
+    model_.Integrate(qp.data(), e.data(), h);
+    model_.Integrate(qm.data(), e.data(), -h);
+    eval(qp, v, ap);
+    eval(qm, v, am);
+    for (int i = 0; i < nv; ++i) {
+      const double d = (ap[static_cast<size_t>(i)] - am[static_cast<size_t>(i)]) / (2.0 * h);
+      if (d != 0.0) out_dadq.Add(i, j, d);
+    }
+    std::vector<double> vp = v, vm = v;
+    vp[static_cast<size_t>(j)] += h;
+    vm[static_cast<size_t>(j)] -= h;
+    eval(q, vp, ap);
+    eval(q, vm, am);
+    for (int i = 0; i < nv; ++i) {
+      const double d = (ap[static_cast<size_t>(i)] - am[static_cast<size_t>(i)]) / (2.0 * h);
+      if (d != 0.0) out_dadv.Add(i, j, d);
+    }
+  }
+  return true;
+}
+
+void ArticulatedCharacter::Project(const sdk::StepContext& ctx, sdk::ConstStateView before,
+                                   sdk::StateView after) {
+  (void)ctx, (void)before;
+  model_.NormalizeQuaternions(after.q.data());
+  RefreshPlanes();
+  if (!contact_.ground || model_.contacts.empty()) return;
+  // move the friction anchors: set on touch-down, dragged along while sliding, cleared on lift-off
+  dyn_.Kinematics(after.q.data(), after.v.data(), ws_);
+  for (size_t c = 0; c < model_.contacts.size(); ++c) {
+    const sdk::ContactPoint& cp = model_.contacts[c];
+    const int link = contact_link_[c];
+    const Eigen::Vector3d x = ws_.p[static_cast<size_t>(link)] + ws_.R[static_cast<size_t>(link)] * cp.position;
+    double* anchor = after.aux.data() + kAuxPerContact * c;
+    bool touching = false;
+    for (const Plane& plane : planes_) {
+      const double depth = cp.radius - (x - plane.point).dot(plane.normal);
+      if (depth <= 0.0) continue;
+      touching = true;
+      const Eigen::Vector3d touch = x - cp.radius * plane.normal;
+      if (anchor[3] <= 0.0) {
+        anchor[0] = touch.x(), anchor[1] = touch.y(), anchor[2] = touch.z();
+        anchor[3] = 1.0;
+        break;
+      }
+      const Eigen::Vector3d vel = dyn_.PointVelocity(ws_, link, cp.position);
+      const double fn = std::max(0.0, contact_.stiffness * depth - contact_.damping * vel.dot(plane.normal));
+      Eigen::Vector3d d = touch - Eigen::Vector3d(anchor[0], anchor[1], anchor[2]);
+      d -= d.dot(plane.normal) * plane.normal;
+      const double limit = plane.friction * contact_.friction_scale * fn / contact_.stiffness;
+      const double len = d.norm();
+      if (len > limit) {
+        // sliding: the anchor follows so the spring holds exactly the Coulomb limit
+        const Eigen::Vector3d a = touch - (len > 0.0 ? Eigen::Vector3d(d * (limit / len)) : Eigen::Vector3d::Zero());
+        anchor[0] = a.x(), anchor[1] = a.y(), anchor[2] = a.z();
+      }
+      break;
+    }
+    if (!touching) std::fill(anchor, anchor + kAuxPerContact, 0.0);
+  }
+}
+
+void ArticulatedCharacter::Positions(sdk::ConstStateView state, std::vector<glm::dvec3>& out) const {
+  sdk::Kinematics<double> kin;
+  sdk::ForwardKinematics(model_, state.q.data(), kin);
+  out.clear();
+  for (const sdk::Pose<double>& p : kin.body) out.emplace_back(p.p.x(), p.p.y(), p.p.z());
+}
+
+glm::dvec3 ArticulatedCharacter::CenterOfMass(sdk::ConstStateView state) const {
+  sdk::Kinematics<double> kin;
+  sdk::ForwardKinematics(model_, state.q.data(), kin);
+  const Eigen::Vector3d c = sdk::CenterOfMass(model_, kin);
+  return {c.x(), c.y(), c.z()};
+}
+
+double ArticulatedCharacter::Energy(sdk::ConstStateView state, const glm::dvec3& gravity) const {
+  sdk::Kinematics<double> kin;
+  sdk::ForwardKinematics(model_, state.q.data(), kin);
+  std::vector<sdk::BodyVelocity<double>> vel;
+  sdk::BodyVelocities(model_, kin, state.v.data(), vel);
+  const Eigen::Vector3d g(gravity.x, gravity.y, gravity.z);
+  double e = 0.0;
+  for (size_t b = 0; b < model_.bodies.size(); ++b) {
+    const sdk::Body& body = model_.bodies[b];
+    if (body.mass <= 0.0) continue;
+    const Eigen::Matrix3d& R = kin.body[b].R;
+    const Eigen::Vector3d r = R * body.com;
+    const Eigen::Vector3d cdot = vel[b].v + vel[b].omega.cross(r);
+    const Eigen::Vector3d wl = R.transpose() * vel[b].omega;
+    e += 0.5 * body.mass * cdot.squaredNorm() + 0.5 * wl.dot(body.inertia * wl);
+    e -= body.mass * g.dot(kin.body[b].p + r);
+  }
+  // rotor inertia of the joints
+  for (size_t b = 0; b < model_.bodies.size(); ++b) {
+    const sdk::Joint& j = model_.bodies[b].joint;
+    for (int k = 0; k < sdk::JointNv(j.type); ++k) {
+      const double w = state.v[static_cast<size_t>(model_.v_index[b] + k)];
+      e += 0.5 * j.armature * w * w;
+    }
+  }
+  return e;
+}
+
+void ArticulatedCharacter::DescribeInterface(sdk::Interface& out) {
+  sdk::AddCharacterInterface(model_, out);
+  out.probes.push_back({"energy",
+                        "Kinetic + gravitational energy (J); contact and limit springs excluded.",
+                        [this](sdk::ConstStateView s, sdk::ProbeValue& v) {
+                          v.data = {Energy(s, host_ ? host_->Gravity() : glm::dvec3(0.0, 0.0, -9.81))};
+                          v.shape = {};
+                        },
+                        true});
+  out.probes.push_back({"mass_matrix", "Joint-space mass matrix H(q) (nv × nv), composite rigid body.",
+                        [this](sdk::ConstStateView s, sdk::ProbeValue& v) {
+                          Eigen::MatrixXd H;
+                          dyn_.MassMatrix(s.q.data(), H);
+                          v.data.resize(static_cast<size_t>(H.size()));
+                          Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+                              v.data.data(), H.rows(), H.cols()) = H;
+                          v.shape = {H.rows(), H.cols()};
+                        },
+                        false});
+}
+
+void ArticulatedCharacter::Draw(sdk::ConstStateView state, sdk::DrawList& out) const {
+  sdk::DrawCharacter(model_, state.q.data(), {0.85, 0.55, 0.35, 1.0}, out);
+}
+
+void* ArticulatedCharacter::FindAbility(std::string_view id) {
+  if (id == sdk::CharacterAbility::kAbilityId) return static_cast<sdk::CharacterAbility*>(this);
+  return nullptr;
+}
+
+}  // namespace choreo::articulated

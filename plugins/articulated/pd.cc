@@ -1,0 +1,160 @@
+// choreo.articulated.pd (see pd.h).
+#include "pd.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "dynamics.h"
+
+namespace choreo::articulated {
+
+PdController::PdController(const sdk::Params& params, sdk::Host& host)
+    : target_(params.Object("target")),
+      host_(&host),
+      kp_(params.Real("kp")),
+      kd_(params.Real("kd")),
+      kp_list_(params.RealList("kp_list")),
+      kd_list_(params.RealList("kd_list")) {
+  sdk::Object* object = host.Lookup(target_);
+  sdk::CharacterAbility* character = object ? object->As<sdk::CharacterAbility>() : nullptr;
+  if (!character) {
+    throw sdk::Error("parameter 'target' = '" + target_.name +
+                     "' is not a character simulator added before this controller (allowed: "
+                     "choreo.articulated.character or choreo.mujoco.character)");
+  }
+  model_ = &character->Model();
+  const size_t nv = static_cast<size_t>(model_->nv);
+  for (const auto* list : {&kp_list_, &kd_list_}) {
+    if (!list->empty() && list->size() != nv) {
+      throw sdk::Error(std::string("parameter '") + (list == &kp_list_ ? "kp_list" : "kd_list") +
+                       "' has " + std::to_string(list->size()) + " values; character '" +
+                       model_->name + "' has " + std::to_string(nv) +
+                       " velocities ([] = the uniform gain)");
+    }
+  }
+  const std::vector<double>& given = params.RealList("targets");
+  if (!given.empty() && given.size() != static_cast<size_t>(model_->nq)) {
+    throw sdk::Error("parameter 'targets' has " + std::to_string(given.size()) +
+                     " values; character '" + model_->name + "' has " +
+                     std::to_string(model_->nq) + " coordinates ([] = hold the start pose)");
+  }
+  initial_target_ = given;
+  unactuated_ = model_->UnactuatedVelocities();
+  error_.assign(nv, 0.0);
+  ComputeGains();
+}
+
+void PdController::ComputeGains() {
+  // An explicit step of a joint with effective inertia H_ii stays stable for kp·dt² < H_ii and
+  // kd·dt < H_ii; light distal joints (wrists, ankles) would otherwise blow up at uniform gains.
+  const size_t nv = static_cast<size_t>(model_->nv);
+  Eigen::MatrixXd H;
+  Dynamics(*model_).MassMatrix(model_->NeutralQ().data(), H);
+  const double dt = host_ ? host_->TimeStep() : 0.0;
+  kp_eff_.assign(nv, 0.0);
+  kd_eff_.assign(nv, 0.0);
+  int clamped = 0;
+  for (size_t i = 0; i < nv; ++i) {
+    double kp = kp_list_.empty() ? kp_ : kp_list_[i];
+    double kd = kd_list_.empty() ? kd_ : kd_list_[i];
+    if (dt > 0.0) {
+      const double h = H(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(i));
+      const double kp_max = h / (dt * dt), kd_max = h / dt;
+      if (kp > kp_max || kd > kd_max) ++clamped;
+      kp = std::min(kp, kp_max);
+      kd = std::min(kd, kd_max);
+    }
+    kp_eff_[i] = unactuated_[i] ? 0.0 : kp;
+    kd_eff_[i] = unactuated_[i] ? 0.0 : kd;
+  }
+  if (clamped > 0 && host_) {
+    host_->Log(sdk::LogLevel::kInfo,
+               std::to_string(clamped) +
+                   " velocities have their gains lowered to kp <= H_ii/dt^2, kd <= H_ii/dt for a "
+                   "stable step (probe 'gains' lists them)");
+  }
+}
+
+// aux: q* (nq), then 1 once q* is set (0 = take the character's pose at the first step)
+sdk::StateLayout PdController::Layout() const { return {0, 0, model_->nq + 1}; }
+
+void PdController::InitState(sdk::StateView state) const {
+  // the targets live in the state so snapshots and set_target survive restores
+  std::fill(state.aux.begin(), state.aux.end(), 0.0);
+  if (!initial_target_.empty()) {
+    std::copy(initial_target_.begin(), initial_target_.end(), state.aux.begin());
+    state.aux[static_cast<size_t>(model_->nq)] = 1.0;
+  }
+}
+
+sdk::Status PdController::Prepare(sdk::PrepareContext& scene) {
+  auto binding = scene.BindCommand(target_, "torque");
+  if (!binding.ok()) return binding.status();
+  binding_ = binding.value();
+  auto index = scene.IndexOf(target_);
+  if (!index.ok()) return index.status();
+  target_index_ = index.value();
+  return sdk::Status::Ok();
+}
+
+void PdController::Compute(const sdk::StepContext& ctx, sdk::StateView state) {
+  const sdk::ConstStateView body = ctx.world->StateOf(target_index_);
+  const size_t nq = static_cast<size_t>(model_->nq);
+  if (state.aux[nq] == 0.0) {
+    // hold the pose the character starts in (after any set_q before the run)
+    std::copy(body.q.begin(), body.q.end(), state.aux.begin());
+    state.aux[nq] = 1.0;
+  }
+  std::span<double> tau = ctx.world->CommandsOf(binding_.object).subspan(binding_.offset, binding_.size);
+  model_->Difference(body.q.data(), state.aux.data(), 1.0, error_.data());
+  for (size_t i = 0; i < error_.size(); ++i) {
+    tau[i] += kp_eff_[i] * error_[i] - kd_eff_[i] * body.v[i];
+  }
+}
+
+void PdController::DescribeInterface(sdk::Interface& out) {
+  out.probes.push_back({"target", "The target coordinates q* (nq).",
+                        [](sdk::ConstStateView s, sdk::ProbeValue& v) {
+                          v.data.assign(s.aux.begin(), s.aux.end() - 1);
+                          v.shape = {static_cast<int64_t>(v.data.size())};
+                        },
+                        false});
+  out.probes.push_back({"gains", "The gains in use per velocity (nv × 2: kp, kd), after the stability clamp.",
+                        [this](sdk::ConstStateView, sdk::ProbeValue& v) {
+                          v.data.clear();
+                          for (size_t i = 0; i < kp_eff_.size(); ++i) {
+                            v.data.push_back(kp_eff_[i]);
+                            v.data.push_back(kd_eff_[i]);
+                          }
+                          v.shape = {static_cast<int64_t>(kp_eff_.size()), 2};
+                        },
+                        false});
+  const sdk::CharacterModel* m = model_;
+  out.actions.push_back({"set_target", "Sets the target coordinates q* (nq values).",
+                         [m](sdk::StateView s, std::span<const double> a) {
+                           if (a.size() != static_cast<size_t>(m->nq)) {
+                             return sdk::Status::Error("set_target of a PD controller on '" + m->name +
+                                                       "' needs " + std::to_string(m->nq) +
+                                                       " values, got " + std::to_string(a.size()));
+                           }
+                           std::copy(a.begin(), a.end(), s.aux.begin());
+                           m->NormalizeQuaternions(s.aux.data());
+                           s.aux[static_cast<size_t>(m->nq)] = 1.0;
+                           return sdk::Status::Ok();
+                         }});
+}
+
+sdk::Status PdController::SetLiveParam(std::string_view name, const sdk::Value& value) {
+  if (name == "kp") {
+    kp_ = std::get<double>(value);
+  } else if (name == "kd") {
+    kd_ = std::get<double>(value);
+  } else {
+    return sdk::Status::Error("parameter '" + std::string(name) + "' cannot change while running");
+  }
+  ComputeGains();
+  return sdk::Status::Ok();
+}
+
+}  // namespace choreo::articulated
