@@ -18,6 +18,7 @@ constexpr int kAuxPerContact = 4;
 sdk::CharacterModel LoadOrThrow(const sdk::Params& params, sdk::Host& host) {
   auto model = sdk::LoadCharacter(host, params.String("model"));
   if (!model.ok()) throw sdk::Error("parameter 'model': " + model.status().message());
+  sdk::PlaceFixedRoots(model.value(), params);
   return std::move(model).value();
 }
 

@@ -188,11 +188,14 @@ Status CharacterModel::Validate() {
       if (body.inertia.norm() != 0.0) {
         problems.push_back(at + ": mass is 0 but the inertia is not; a massless link has zero inertia");
       }
-      if (b + 1 == bodies.size() || [&] {
-            for (size_t c = b + 1; c < bodies.size(); ++c) if (bodies[c].parent == static_cast<int>(b)) return false;
-            return true;
-          }()) {
-        problems.push_back(at + ": mass 0 kg on a body without children; only intermediate links may be massless (mass must be > 0)");
+      // a massless moving leaf has no inertia to accelerate (a singular mass matrix); a welded
+      // one (a marker) is harmless
+      const bool leaf = [&] {
+        for (size_t c = b + 1; c < bodies.size(); ++c) if (bodies[c].parent == static_cast<int>(b)) return false;
+        return true;
+      }();
+      if (leaf && j.type != JointType::kFixed) {
+        problems.push_back(at + ": mass 0 kg on a moving body without children; only intermediate links and welded markers may be massless (mass must be > 0)");
       }
     } else {
       const Eigen::Matrix3d& I = body.inertia;

@@ -100,6 +100,19 @@ void AddCharacterInterface(const CharacterModel& model, Interface& out) {
                           }});
 }
 
+void PlaceFixedRoots(CharacterModel& model, const Params& params) {
+  const glm::dvec3 shift = params.Vec3("position");
+  const Eigen::Quaterniond turn(Eigen::AngleAxisd(params.Real("yaw"), Eigen::Vector3d::UnitZ()));
+  for (Body& body : model.bodies) {
+    if (body.parent != -1 || body.joint.type == JointType::kFree ||
+        body.joint.type == JointType::kFreeEuler) {
+      continue;
+    }
+    body.offset = turn * body.offset + Eigen::Vector3d(shift.x, shift.y, shift.z);
+    body.orientation = turn * body.orientation;
+  }
+}
+
 Status InitialCharacterState(const CharacterModel& model, const Params& params,
                              std::vector<double>& q0, std::vector<double>& v0) {
   const std::vector<double>& q = params.RealList("q0");

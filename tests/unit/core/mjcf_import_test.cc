@@ -516,17 +516,19 @@ TEST(MjcfImportTest, MasslessMovingLeafIsRejectedByMujoco) {
   EXPECT_NE(status.message().find("Object name = tip"), std::string::npos) << status.message();
 }
 
-TEST(MjcfImportTest, MasslessWeldedLeafIsRejectedByValidate) {
-  // MuJoCo accepts a welded body without mass (a marker); a CharacterModel leaf needs mass
+TEST(MjcfImportTest, MasslessWeldedLeafIsAcceptedAsAMarker) {
+  // MuJoCo accepts a welded body without mass (a marker holding a site); so do we: it has no
+  // inertia to accelerate, and the bodies around it keep MuJoCo's kinematics
   const std::string path = DataFile("massless_fixed_leaf.xml");
-  ASSERT_NE(LoadMujoco(path), nullptr);
+  ModelPtr m = LoadMujoco(path);
+  ASSERT_NE(m, nullptr);
   sdk::CharacterModel model;
   const sdk::Status status = ImportMjcf(path, model);
-  ASSERT_FALSE(status.ok());
-  EXPECT_NE(status.message().find(path), std::string::npos) << status.message();
-  EXPECT_NE(status.message().find("'marker'"), std::string::npos) << status.message();
-  EXPECT_NE(status.message().find("mass 0 kg on a body without children"), std::string::npos)
-      << status.message();
+  ASSERT_TRUE(status.ok()) << status.message();
+  const int marker = model.FindBody("marker");
+  ASSERT_GE(marker, 0);
+  EXPECT_EQ(model.bodies[static_cast<size_t>(marker)].mass, 0.0);
+  EXPECT_EQ(model.nv, m->nv);
 }
 
 }  // namespace

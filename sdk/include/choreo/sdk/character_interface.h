@@ -40,6 +40,11 @@ class CharacterAbility {
   virtual const CharacterModel& Model() const = 0;
 };
 
+/// Moves the roots that are welded or hinged to the world (not free ones: InitialCharacterState
+/// places those in q) by the `position` and `yaw` of CHOREO_CHARACTER_PARAMS, so two fixed-base
+/// characters can stand side by side.
+CHOREO_SDK_API void PlaceFixedRoots(CharacterModel& model, const Params& params);
+
 /// The initial state the CHOREO_CHARACTER_PARAMS describe; the error names the parameter, the
 /// length given and the length the model needs.
 CHOREO_SDK_API Status InitialCharacterState(const CharacterModel& model, const Params& params,
