@@ -1,0 +1,177 @@
+// choreo.mujoco.character: the character of sdk::CharacterModel stepped by MuJoCo's mj_step.
+#include "mujoco_character.h"
+
+#include <algorithm>
+
+#include "choreo/sdk/kinematics.h"
+
+namespace choreo::mujoco {
+
+namespace {
+
+std::string MujocoIntegrator(const std::string& name) {
+  if (name == "euler") return "Euler";
+  if (name == "implicit") return "implicit";
+  if (name == "rk4") return "RK4";
+  throw sdk::Error("parameter 'integrator' = '" + name + "' is not one of rk4|euler|implicit");
+}
+
+}  // namespace
+
+MujocoCharacter::MujocoCharacter(sdk::CharacterModel model, CharacterSettings settings)
+    : model_(std::move(model)), settings_(std::move(settings)) {
+  if (settings_.substeps < 1) {
+    throw sdk::Error("parameter 'substeps' = " + std::to_string(settings_.substeps) +
+                     " must be >= 1");
+  }
+  if (!(settings_.dt > 0.0)) {
+    throw sdk::Error("the world time step " + std::to_string(settings_.dt) + " s must be > 0");
+  }
+  MjcfOptions options;
+  options.timestep = settings_.dt / settings_.substeps;
+  options.gravity = settings_.gravity;
+  options.integrator = MujocoIntegrator(settings_.integrator);
+  options.friction = settings_.friction;
+  options.joint_limits = settings_.joint_limits;
+  options.ground_contact = settings_.ground_contact;
+  auto built = BuildMujocoModel(model_, options);
+  if (!built.ok()) throw sdk::Error(built.status().message());
+  mj_ = std::move(built.value());
+  data_.reset(mj_makeData(mj_.model.get()));
+  if (!data_)
+    throw sdk::Error("character '" + model_.name + "': MuJoCo could not allocate its data");
+  dt_ = settings_.dt;
+  unactuated_ = model_.UnactuatedVelocities();
+
+  // the initial state: given, or neutral and at rest
+  q0_ = settings_.q0;
+  v0_ = settings_.v0;
+  if (q0_.empty()) {
+    const Eigen::VectorXd n = model_.NeutralQ();
+    q0_.assign(n.data(), n.data() + n.size());
+  }
+  if (v0_.empty()) v0_.assign(static_cast<size_t>(model_.nv), 0.0);
+  if (q0_.size() != static_cast<size_t>(model_.nq) ||
+      v0_.size() != static_cast<size_t>(model_.nv)) {
+    throw sdk::Error("character '" + model_.name + "': the initial state has " +
+                     std::to_string(q0_.size()) + " coordinates and " + std::to_string(v0_.size()) +
+                     " velocities; the model needs " + std::to_string(model_.nq) + " and " +
+                     std::to_string(model_.nv));
+  }
+}
+
+CharacterSettings MujocoCharacter::FromParams(const sdk::CharacterModel& model,
+                                              const sdk::Params& params, const sdk::Host& host) {
+  CharacterSettings s;
+  s.integrator = params.String("integrator");
+  s.substeps = static_cast<int>(params.Int("substeps"));
+  s.dt = host.TimeStep();
+  const glm::dvec3 g = host.Gravity();
+  s.gravity = Eigen::Vector3d(g.x, g.y, g.z);
+  s.friction = params.Real("friction");
+  s.joint_limits = params.Bool("joint_limits");
+  s.ground_contact = params.Bool("ground_contact");
+  if (params.Has("color")) {
+    const glm::dvec3 c = params.Vec3("color");
+    s.color = sdk::Color(c.x, c.y, c.z, 1.0);
+  }
+  const sdk::Status ok = sdk::InitialCharacterState(model, params, s.q0, s.v0);
+  if (!ok.ok()) throw sdk::Error(ok.message());
+  return s;
+}
+
+void* MujocoCharacter::FindAbility(std::string_view id) {
+  if (id == sdk::CharacterAbility::kAbilityId) return static_cast<sdk::CharacterAbility*>(this);
+  return nullptr;
+}
+
+sdk::StateLayout MujocoCharacter::Layout() const { return {model_.nq, model_.nv, model_.nv}; }
+
+void MujocoCharacter::InitState(sdk::StateView state) const {
+  std::copy(q0_.begin(), q0_.end(), state.q.begin());
+  std::copy(v0_.begin(), v0_.end(), state.v.begin());
+  std::fill(state.aux.begin(), state.aux.end(), 0.0);
+}
+
+std::vector<sdk::CommandSlot> MujocoCharacter::CommandSlots() const {
+  return {{"torque", model_.nv, true, 0.0,
+           "Joint torques (N·m / N), one per velocity; root velocities are ignored."}};
+}
+
+void MujocoCharacter::DescribeInterface(sdk::Interface& out) {
+  sdk::AddCharacterInterface(model_, out);
+}
+
+void MujocoCharacter::Draw(sdk::ConstStateView state, sdk::DrawList& out) const {
+  sdk::DrawCharacter(model_, state.q.data(), settings_.color, out);
+}
+
+void MujocoCharacter::Load(const sdk::StepContext& ctx, sdk::ConstStateView state,
+                           std::span<const double> commands) {
+  mjModel* m = mj_.model.get();
+  mjData* d = data_.get();
+  // the world's step and gravity, should they differ from the ones the model was built with
+  if (ctx.dt > 0.0 && ctx.dt != dt_) {
+    dt_ = ctx.dt;
+    m->opt.timestep = dt_ / settings_.substeps;
+  }
+  m->opt.gravity[0] = ctx.gravity.x;
+  m->opt.gravity[1] = ctx.gravity.y;
+  m->opt.gravity[2] = ctx.gravity.z;
+  d->time = ctx.time;
+  // the state, in MuJoCo's order
+  for (size_t i = 0; i < mj_.qpos_of_q.size(); ++i) d->qpos[mj_.qpos_of_q[i]] = state.q[i];
+  for (size_t i = 0; i < mj_.dof_of_v.size(); ++i) {
+    const int dof = mj_.dof_of_v[i];
+    d->qvel[dof] = state.v[i];
+    d->qfrc_applied[dof] = (unactuated_[i] || i >= commands.size()) ? 0.0 : commands[i];
+  }
+  // the warm start is state (aux), everything else mj_forward recomputes
+  if (state.aux.size() == static_cast<size_t>(m->nv)) {
+    std::copy(state.aux.begin(), state.aux.end(), d->qacc_warmstart);
+  } else {
+    mju_zero(d->qacc_warmstart, m->nv);
+  }
+  for (int i = 0; i < m->na; ++i) d->act[i] = 0.0;
+}
+
+void MujocoCharacter::Step(const sdk::StepContext& ctx, sdk::StateView state,
+                           std::span<const double> commands) {
+  Load(ctx, state, commands);
+  mjModel* m = mj_.model.get();
+  mjData* d = data_.get();
+  for (int s = 0; s < settings_.substeps; ++s) mj_step(m, d);
+  // back to the character's order (MuJoCo keeps its quaternions normalised)
+  for (size_t i = 0; i < mj_.qpos_of_q.size(); ++i) state.q[i] = d->qpos[mj_.qpos_of_q[i]];
+  for (size_t i = 0; i < mj_.dof_of_v.size(); ++i) state.v[i] = d->qvel[mj_.dof_of_v[i]];
+  if (state.aux.size() == static_cast<size_t>(m->nv)) {
+    std::copy(d->qacc_warmstart, d->qacc_warmstart + m->nv, state.aux.begin());
+  }
+}
+
+void MujocoCharacter::Accelerations(const sdk::StepContext& ctx, sdk::ConstStateView state,
+                                    std::span<const double> commands, std::span<double> out_a) {
+  Load(ctx, state, commands);
+  mj_forward(mj_.model.get(), data_.get());
+  for (size_t i = 0; i < mj_.dof_of_v.size() && i < out_a.size(); ++i) {
+    out_a[i] = data_->qacc[mj_.dof_of_v[i]];
+  }
+}
+
+void MujocoCharacter::Positions(sdk::ConstStateView state, std::vector<glm::dvec3>& out) const {
+  sdk::Kinematics<double> kin;
+  sdk::ForwardKinematics(model_, state.q.data(), kin);
+  out.resize(kin.body.size());
+  for (size_t b = 0; b < kin.body.size(); ++b) {
+    out[b] = glm::dvec3(kin.body[b].p.x(), kin.body[b].p.y(), kin.body[b].p.z());
+  }
+}
+
+glm::dvec3 MujocoCharacter::CenterOfMass(sdk::ConstStateView state) const {
+  sdk::Kinematics<double> kin;
+  sdk::ForwardKinematics(model_, state.q.data(), kin);
+  const Eigen::Vector3d c = sdk::CenterOfMass(model_, kin);
+  return {c.x(), c.y(), c.z()};
+}
+
+}  // namespace choreo::mujoco
