@@ -27,7 +27,7 @@ struct BvhJoint {
 };
 
 /// A BVH file as read: the hierarchy and the channel values exactly as written.
-struct BvhFile {
+struct CHOREO_SDK_API BvhFile {
   std::vector<BvhJoint> joints;
   double frame_time = 1.0 / 30.0;  ///< s
   std::vector<double> values;      ///< frame_count × channel_count, row-major, degrees / file units
@@ -62,23 +62,36 @@ struct BvhCharacter {
 /// The ROOT (three position and three rotation channels) becomes a free_euler joint; a JOINT with
 /// three rotation channels an euler3 joint in its channel order, with one a revolute joint, with
 /// none a fixed joint. Other channel sets (positions below the root, two rotations) are refused
-/// with a message naming the joint. Each body's mass comes from capsules along its bones (to its
-/// children or End Site); contact points sit at the bone tips of bodies without children.
+/// with a message naming the joint and its channels. Bodies and joints take the BVH joint names;
+/// each body's frame sits at its joint, offset = OFFSET × scale. With y_up the root's orientation
+/// (and OFFSET) is turned by Rx(90°), so every coordinate is the file's number (scaled, degrees →
+/// radians); the root's translation coordinates are x, y, z whatever the file's channel order.
+/// Each body's mass comes from solid capsules along its bones (to its children and End Sites;
+/// radius max(0.02 m, radius_ratio × length)), or a 0.02 m sphere when it has no bone of any
+/// length; the capsules are also its shapes. Contact points sit at every End Site tip and at the
+/// origin of each body that has an End Site. The model is validated.
 CHOREO_SDK_API Result<BvhCharacter> BvhToCharacter(const BvhFile& file,
                                                    const BvhImportOptions& options = {});
-/// The inverse: a character with only fixed, euler3 and free_euler joints, and its motion, as a
-/// BVH file (degrees, file units = metres / options.scale).
+/// The inverse: a character with only fixed, revolute (axis exactly x, y or z), euler3 and
+/// free_euler joints (axes exactly x, y or z), and its motion, as a BVH file (degrees, file units =
+/// metres / options.scale, frame time 1 / fps). Every body without children gets an End Site at
+/// its farthest contact point (else the farthest end of its shapes, else its origin). An euler3
+/// joint whose body orientation is not the identity (the Y-up turn for a root) has its rotation
+/// folded into the angles; a fixed, revolute or free_euler one is refused, as are other joints.
 CHOREO_SDK_API Result<BvhFile> CharacterToBvh(const CharacterModel& model,
                                               const CharacterMotion& motion,
                                               const BvhImportOptions& options = {});
 
 /// Replaces every euler3 joint by a ball joint and every free_euler by a free joint, converting
-/// the motion frame by frame.
+/// the motion frame by frame: ball q = the quaternion of the Euler rotation alone (the body keeps
+/// its orientation); free q = (offset + orientation·t, orientation·R(euler)), the body keeping its
+/// offset and orientation as the neutral pose. Forward kinematics is unchanged; each joint's
+/// quaternions stay on one hemisphere from frame to frame. Limits of converted joints are dropped.
 CHOREO_SDK_API BvhCharacter ToQuaternionJoints(const CharacterModel& model,
                                                const CharacterMotion& motion);
 /// The inverse of ToQuaternionJoints: `euler_model` says which joints were Euler and in which
-/// order; each frame's angles are the solution nearest the previous frame's (the first frame's
-/// nearest zero), so continuous motions stay continuous.
+/// order; the first frame's angles are the principal solution (QuaternionToEulerPrincipal), each
+/// later frame's the solution nearest the previous frame's, so continuous motions stay continuous.
 CHOREO_SDK_API CharacterMotion ToEulerJoints(const CharacterModel& quaternion_model,
                                              const CharacterMotion& motion,
                                              const CharacterModel& euler_model);
@@ -86,10 +99,17 @@ CHOREO_SDK_API CharacterMotion ToEulerJoints(const CharacterModel& quaternion_mo
 /// Euler angles (axes applied intrinsically in order) ↔ quaternion (w, x, y, z).
 CHOREO_SDK_API Eigen::Quaterniond EulerToQuaternion(const std::array<Eigen::Vector3d, 3>& axes,
                                                     const Eigen::Vector3d& angles);
-/// The angles nearest `hint` that give `q` (for axes that are a permutation of x, y, z).
+/// The angles nearest `hint` that give `q`, for orthonormal axes (a permutation of x, y, z, signs
+/// allowed): of the two solution branches (q1 and π − q1), each angle wrapped by 2π nearest the
+/// hint's, the one at the smaller Euclidean distance. At gimbal lock (|q1| = π/2) q0 is the
+/// hint's. Axes that are not orthonormal (ZXZ and other proper Euler orders) give NaN.
 CHOREO_SDK_API Eigen::Vector3d QuaternionToEuler(const std::array<Eigen::Vector3d, 3>& axes,
                                                  const Eigen::Quaterniond& q,
                                                  const Eigen::Vector3d& hint);
+/// The principal angles that give `q`: |q1| ≤ π/2 and q0, q2 in [−π, π] (q0 = 0 at gimbal lock).
+/// Not orthonormal axes give NaN.
+CHOREO_SDK_API Eigen::Vector3d QuaternionToEulerPrincipal(const std::array<Eigen::Vector3d, 3>& axes,
+                                                          const Eigen::Quaterniond& q);
 
 /// Loads the character a `model=` parameter names: a built-in name, a .bvh file (its first
 /// frame's pose is not applied; the motion is dropped) or an MJCF .xml file (through
