@@ -19,6 +19,12 @@ sdk::CharacterModel LoadOrThrow(const sdk::Params& params, sdk::Host& host) {
   auto model = sdk::LoadCharacter(host, params.String("model"));
   if (!model.ok()) throw sdk::Error("parameter 'model': " + model.status().message());
   sdk::PlaceFixedRoots(model.value(), params);
+  const double extra = params.Real("joint_damping");
+  for (sdk::Body& b : model.value().bodies) {
+    if (b.parent >= 0 || (b.joint.type != sdk::JointType::kFree && b.joint.type != sdk::JointType::kFreeEuler)) {
+      b.joint.damping += extra;
+    }
+  }
   return std::move(model).value();
 }
 
@@ -41,6 +47,7 @@ ArticulatedCharacter::ArticulatedCharacter(const sdk::Params& params, sdk::Host&
   host_ = &host;
   sdk::Status ok = sdk::InitialCharacterState(model_, params, q0_, v0_);
   if (!ok.ok()) throw sdk::Error(ok.message());
+  FitToStep(host.TimeStep());
 }
 
 ArticulatedCharacter::ArticulatedCharacter(sdk::CharacterModel model, const ContactSettings& contact)
@@ -52,6 +59,45 @@ ArticulatedCharacter::ArticulatedCharacter(sdk::CharacterModel model, const Cont
   for (const sdk::ContactPoint& c : model_.contacts) contact_link_.push_back(dyn_.BodyLink(c.body));
   tau_.assign(static_cast<size_t>(model_.nv), 0.0);
   dyn_.Resize(ws_);
+  FitToStep(0.0);
+}
+
+void ArticulatedCharacter::FitToStep(double dt) {
+  const size_t nc = model_.contacts.size(), nv = static_cast<size_t>(model_.nv);
+  contact_k_.assign(nc, contact_.stiffness);
+  contact_c_.assign(nc, contact_.damping);
+  limit_k_.assign(nv, contact_.limit_stiffness);
+  limit_c_.assign(nv, contact_.limit_damping);
+  if (!(dt > 0.0)) return;
+  // at the start pose: k·dt² ≤ I/4 keeps ω·dt ≤ 1/2, c·dt ≤ I/2 keeps the damper explicit-stable
+  int lowered = 0;
+  const std::vector<double> inertia = dyn_.EffectiveInertias(q0_.data());
+  for (size_t i = 0; i < nv; ++i) {
+    const double k = std::min(limit_k_[i], 0.25 * inertia[i] / (dt * dt));
+    const double c = std::min(limit_c_[i], 0.5 * inertia[i] / dt);
+    lowered += (k < limit_k_[i] || c < limit_c_[i]) ? 1 : 0;
+    limit_k_[i] = k, limit_c_[i] = c;
+  }
+  std::vector<int> per_body(model_.bodies.size(), 0);
+  for (const sdk::ContactPoint& cp : model_.contacts) ++per_body[static_cast<size_t>(cp.body)];
+  int contacts_lowered = 0;
+  for (size_t c = 0; c < nc; ++c) {
+    const sdk::ContactPoint& cp = model_.contacts[c];
+    // the body's contact points push in parallel, so each gets its share of the mass
+    const double m = dyn_.EffectiveMass(q0_.data(), cp.body, cp.position, Eigen::Vector3d::UnitZ()) /
+                     per_body[static_cast<size_t>(cp.body)];
+    const double k = std::min(contact_k_[c], 0.25 * m / (dt * dt));
+    const double d = std::min(contact_c_[c], 0.5 * m / dt);
+    contacts_lowered += (k < contact_k_[c] || d < contact_c_[c]) ? 1 : 0;
+    contact_k_[c] = k, contact_c_[c] = d;
+  }
+  if ((lowered > 0 || contacts_lowered > 0) && host_) {
+    host_->Log(sdk::LogLevel::kInfo,
+               "for a stable step of " + std::to_string(dt) + " s, the limit springs of " +
+                   std::to_string(lowered) + " velocities and the springs of " +
+                   std::to_string(contacts_lowered) +
+                   " contact points are softer than asked (probes 'limit_gains', 'contact_gains')");
+  }
 }
 
 sdk::StateLayout ArticulatedCharacter::Layout() const {
@@ -120,8 +166,9 @@ void ArticulatedCharacter::JointForces(sdk::ConstStateView state, std::span<cons
         const double xd = state.v[static_cast<size_t>(v0 + k)];
         const double lo = j.lower[static_cast<size_t>(k)], hi = j.upper[static_cast<size_t>(k)];
         double t = 0.0;
-        if (x < lo) t = contact_.limit_stiffness * (lo - x) - contact_.limit_damping * std::min(xd, 0.0);
-        if (x > hi) t = contact_.limit_stiffness * (hi - x) - contact_.limit_damping * std::max(xd, 0.0);
+        const double lk = limit_k_[static_cast<size_t>(v0 + k)], lc = limit_c_[static_cast<size_t>(v0 + k)];
+        if (x < lo) t = lk * (lo - x) - lc * std::min(xd, 0.0);
+        if (x > hi) t = lk * (hi - x) - lc * std::max(xd, 0.0);
         tau[v0 + k] += t;
       }
     }
@@ -140,14 +187,15 @@ void ArticulatedCharacter::ContactForces(sdk::ConstStateView state, DynamicsWork
       if (depth <= 0.0) continue;
       const Eigen::Vector3d vel = dyn_.PointVelocity(ws, link, cp.position);
       const double vn = vel.dot(plane.normal);
-      const double fn = std::max(0.0, contact_.stiffness * depth - contact_.damping * vn);
+      const double k = contact_k_[c], cd = contact_c_[c];
+      const double fn = std::max(0.0, k * depth - cd * vn);
       const Eigen::Vector3d touch = x - cp.radius * plane.normal;  // lowest point of the sphere
       const Eigen::Vector3d vt = vel - vn * plane.normal;
-      Eigen::Vector3d ft = -contact_.damping * vt;
+      Eigen::Vector3d ft = -cd * vt;
       if (anchor[3] > 0.0) {
         Eigen::Vector3d d = touch - Eigen::Vector3d(anchor[0], anchor[1], anchor[2]);
         d -= d.dot(plane.normal) * plane.normal;
-        ft -= contact_.stiffness * d;
+        ft -= k * d;
       }
       const double limit = plane.friction * contact_.friction_scale * fn;
       const double len = ft.norm();
@@ -237,10 +285,10 @@ void ArticulatedCharacter::Project(const sdk::StepContext& ctx, sdk::ConstStateV
         break;
       }
       const Eigen::Vector3d vel = dyn_.PointVelocity(ws_, link, cp.position);
-      const double fn = std::max(0.0, contact_.stiffness * depth - contact_.damping * vel.dot(plane.normal));
+      const double fn = std::max(0.0, contact_k_[c] * depth - contact_c_[c] * vel.dot(plane.normal));
       Eigen::Vector3d d = touch - Eigen::Vector3d(anchor[0], anchor[1], anchor[2]);
       d -= d.dot(plane.normal) * plane.normal;
-      const double limit = plane.friction * contact_.friction_scale * fn / contact_.stiffness;
+      const double limit = plane.friction * contact_.friction_scale * fn / contact_k_[c];
       const double len = d.norm();
       if (len > limit) {
         // sliding: the anchor follows so the spring holds exactly the Coulomb limit
@@ -304,6 +352,20 @@ void ArticulatedCharacter::DescribeInterface(sdk::Interface& out) {
                           v.shape = {};
                         },
                         true});
+  out.probes.push_back({"contact_gains", "Stiffness (N/m) and damping (N·s/m) of each contact point in use (contacts × 2).",
+                        [this](sdk::ConstStateView, sdk::ProbeValue& v) {
+                          v.data.clear();
+                          for (size_t c = 0; c < contact_k_.size(); ++c) v.data.insert(v.data.end(), {contact_k_[c], contact_c_[c]});
+                          v.shape = {static_cast<int64_t>(contact_k_.size()), 2};
+                        },
+                        false});
+  out.probes.push_back({"limit_gains", "Joint-limit stiffness and damping per velocity in use (nv × 2).",
+                        [this](sdk::ConstStateView, sdk::ProbeValue& v) {
+                          v.data.clear();
+                          for (size_t i = 0; i < limit_k_.size(); ++i) v.data.insert(v.data.end(), {limit_k_[i], limit_c_[i]});
+                          v.shape = {static_cast<int64_t>(limit_k_.size()), 2};
+                        },
+                        false});
   out.probes.push_back({"mass_matrix", "Joint-space mass matrix H(q) (nv × nv), composite rigid body.",
                         [this](sdk::ConstStateView s, sdk::ProbeValue& v) {
                           Eigen::MatrixXd H;
@@ -314,6 +376,14 @@ void ArticulatedCharacter::DescribeInterface(sdk::Interface& out) {
                           v.shape = {H.rows(), H.cols()};
                         },
                         false});
+}
+
+sdk::Status ArticulatedCharacter::SetLiveParam(std::string_view name, const sdk::Value& value) {
+  if (name == "friction_scale") {
+    contact_.friction_scale = std::get<double>(value);
+    return sdk::Status::Ok();
+  }
+  return sdk::Status::Error("parameter '" + std::string(name) + "' cannot change while running");
 }
 
 void ArticulatedCharacter::Draw(sdk::ConstStateView state, sdk::DrawList& out) const {

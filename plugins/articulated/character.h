@@ -48,6 +48,7 @@ class ArticulatedCharacter final : public sdk::Simulator, public sdk::CharacterA
   void Positions(sdk::ConstStateView state, std::vector<glm::dvec3>& out) const override;
   glm::dvec3 CenterOfMass(sdk::ConstStateView state) const override;
   void DescribeInterface(sdk::Interface& out) override;
+  sdk::Status SetLiveParam(std::string_view name, const sdk::Value& value) override;
   void Draw(sdk::ConstStateView state, sdk::DrawList& out) const override;
 
   // sdk::CharacterAbility
@@ -68,6 +69,9 @@ class ArticulatedCharacter final : public sdk::Simulator, public sdk::CharacterA
     double friction;
   };
   void RefreshPlanes();
+  /// Lowers contact and limit springs to what an explicit step of dt carries (see
+  /// Dynamics::EffectiveInertias); dt = 0 leaves them as set.
+  void FitToStep(double dt);
   void JointForces(sdk::ConstStateView state, std::span<const double> commands, double* tau) const;
   void ContactForces(sdk::ConstStateView state, DynamicsWorkspace& ws) const;
 
@@ -80,6 +84,8 @@ class ArticulatedCharacter final : public sdk::Simulator, public sdk::CharacterA
   uint64_t planes_version_ = ~0ull;
   std::vector<bool> unactuated_;
   std::vector<int> contact_link_;
+  std::vector<double> contact_k_, contact_c_;  // per contact point, after FitToStep
+  std::vector<double> limit_k_, limit_c_;      // per velocity, after FitToStep
   mutable DynamicsWorkspace ws_;  // scratch; a simulator is stepped by one thread at a time
   mutable std::vector<double> tau_;
 };

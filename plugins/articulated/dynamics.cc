@@ -1,6 +1,7 @@
 // ABA, CRBA and RNEA over the expanded links (see dynamics.h).
 #include "dynamics.h"
 
+#include <Eigen/Cholesky>
 #include <Eigen/Geometry>
 #include <Eigen/LU>
 
@@ -330,6 +331,33 @@ void Dynamics::InverseDynamics(const double* q, const double* v, const double* q
     }
     if (l.parent >= 0) f[static_cast<size_t>(l.parent)] += ws.X[i].transpose() * f[i];
   }
+}
+
+std::vector<double> Dynamics::EffectiveInertias(const double* q) const {
+  Eigen::MatrixXd H;
+  MassMatrix(q, H);
+  const Eigen::MatrixXd Hinv = H.ldlt().solve(Eigen::MatrixXd::Identity(nv_, nv_));
+  std::vector<double> out(static_cast<size_t>(nv_));
+  for (int i = 0; i < nv_; ++i) out[static_cast<size_t>(i)] = 1.0 / Hinv(i, i);
+  return out;
+}
+
+double Dynamics::EffectiveMass(const double* q, int body, const Eigen::Vector3d& local,
+                               const Eigen::Vector3d& n) const {
+  // J·H⁻¹·Jᵀ along n, with the point's Jacobian column by column from unit velocities
+  Eigen::MatrixXd H;
+  MassMatrix(q, H);
+  DynamicsWorkspace ws;
+  Eigen::VectorXd Jn(nv_);
+  std::vector<double> e(static_cast<size_t>(nv_), 0.0);
+  for (int i = 0; i < nv_; ++i) {
+    e.assign(static_cast<size_t>(nv_), 0.0);
+    e[static_cast<size_t>(i)] = 1.0;
+    Kinematics(q, e.data(), ws);
+    Jn[i] = n.dot(PointVelocity(ws, BodyLink(body), local));
+  }
+  const double mobility = Jn.dot(H.ldlt().solve(Jn));
+  return mobility > 0.0 ? 1.0 / mobility : 0.0;
 }
 
 Eigen::Vector3d Dynamics::PointVelocity(const DynamicsWorkspace& ws, int link,

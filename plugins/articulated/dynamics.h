@@ -86,6 +86,14 @@ class Dynamics {
 
   void Resize(DynamicsWorkspace& ws) const;
 
+  /// The inertia a force at each velocity meets when every other joint is free: 1/(H⁻¹)_ii at q.
+  /// An explicit step of dt stays stable for a spring k and damper c on velocity i while
+  /// k·dt² ≲ I_i and c·dt ≲ I_i; the PD controller, joint limits and contacts keep inside that.
+  std::vector<double> EffectiveInertias(const double* q) const;
+  /// The mass a normal force at a contact point (`local` on `body`, world direction `n`) meets.
+  double EffectiveMass(const double* q, int body, const Eigen::Vector3d& local,
+                       const Eigen::Vector3d& n) const;
+
  private:
   void JointTransform(const Link& l, const double* q, Eigen::Matrix3d& R, Eigen::Vector3d& r) const;
   std::vector<Link> links_;

@@ -46,11 +46,12 @@ PdController::PdController(const sdk::Params& params, sdk::Host& host)
 }
 
 void PdController::ComputeGains() {
-  // An explicit step of a joint with effective inertia H_ii stays stable for kp·dt² < H_ii and
-  // kd·dt < H_ii; light distal joints (wrists, ankles) would otherwise blow up at uniform gains.
+  // An explicit step stays stable for kp·dt² ≤ I/4 and kd·dt ≤ I/2, where I = 1/(H⁻¹)_ii is the
+  // inertia a torque at velocity i meets with every other joint free; light distal joints
+  // (forearm twist, wrists) would otherwise blow up at uniform gains.
   const size_t nv = static_cast<size_t>(model_->nv);
-  Eigen::MatrixXd H;
-  Dynamics(*model_).MassMatrix(model_->NeutralQ().data(), H);
+  const Eigen::VectorXd q0 = model_->NeutralQ();
+  const std::vector<double> inertia = Dynamics(*model_).EffectiveInertias(q0.data());
   const double dt = host_ ? host_->TimeStep() : 0.0;
   kp_eff_.assign(nv, 0.0);
   kd_eff_.assign(nv, 0.0);
@@ -58,9 +59,8 @@ void PdController::ComputeGains() {
   for (size_t i = 0; i < nv; ++i) {
     double kp = kp_list_.empty() ? kp_ : kp_list_[i];
     double kd = kd_list_.empty() ? kd_ : kd_list_[i];
-    if (dt > 0.0) {
-      const double h = H(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(i));
-      const double kp_max = h / (dt * dt), kd_max = h / dt;
+    if (dt > 0.0 && !unactuated_[i]) {
+      const double kp_max = 0.25 * inertia[i] / (dt * dt), kd_max = 0.5 * inertia[i] / dt;
       if (kp > kp_max || kd > kd_max) ++clamped;
       kp = std::min(kp, kp_max);
       kd = std::min(kd, kd_max);
@@ -71,8 +71,8 @@ void PdController::ComputeGains() {
   if (clamped > 0 && host_) {
     host_->Log(sdk::LogLevel::kInfo,
                std::to_string(clamped) +
-                   " velocities have their gains lowered to kp <= H_ii/dt^2, kd <= H_ii/dt for a "
-                   "stable step (probe 'gains' lists them)");
+                   " velocities have their gains lowered to kp <= I/(4 dt^2), kd <= I/(2 dt), where "
+                   "I = 1/(H^-1)_ii, for a stable step (probe 'gains' lists them)");
   }
 }
 

@@ -13,6 +13,8 @@ constexpr sdk::ParamSpec kCharacterParams[] = {
               "Normal and tangential damper of each contact point."),
     sdk::Real("friction_scale", "1", 1.0, {0.0, 100.0},
               "Multiplies the plane's Coulomb friction coefficient.", CHOREO_PARAM_LIVE),
+    sdk::Real("joint_damping", "N*m*s/rad", 0.0, {0.0, 1e6},
+              "Viscous damping added to every joint's own (a limp ragdoll comes to rest with ~1)."),
     sdk::Bool("joint_limits", true, "Push joints back inside their limits with a stiff spring."),
     sdk::Real("limit_stiffness", "N*m/rad", 1000.0, {0.0, 1e9},
               "Spring past a joint limit (N/m on prismatic joints)."),

@@ -63,7 +63,7 @@ MujocoCharacter::MujocoCharacter(sdk::CharacterModel model, CharacterSettings se
 CharacterSettings MujocoCharacter::FromParams(const sdk::CharacterModel& model,
                                               const sdk::Params& params, const sdk::Host& host) {
   CharacterSettings s;
-  s.integrator = params.String("integrator");
+  s.integrator = params.String("mujoco_integrator");
   s.substeps = static_cast<int>(params.Int("substeps"));
   s.dt = host.TimeStep();
   const glm::dvec3 g = host.Gravity();

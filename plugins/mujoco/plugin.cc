@@ -11,7 +11,8 @@ namespace {
 
 sdk::CharacterModel LoadModel(const sdk::Params& params, sdk::Host& host) {
   auto loaded = sdk::LoadCharacter(host, params.String("model"));
-  if (!loaded.ok()) throw sdk::Error(loaded.status().message());
+  if (!loaded.ok()) throw sdk::Error("parameter 'model': " + loaded.status().message());
+  sdk::PlaceFixedRoots(loaded.value(), params);
   return std::move(loaded.value());
 }
 
@@ -29,7 +30,7 @@ class Character final : public MujocoCharacter {
 
 constexpr sdk::ParamSpec kCharacterParams[] = {
     CHOREO_CHARACTER_PARAMS,
-    sdk::Enum("integrator", "rk4", "rk4|euler|implicit",
+    sdk::Enum("mujoco_integrator", "rk4", "rk4|euler|implicit",
               "MuJoCo's integrator: 4th-order Runge-Kutta, semi-implicit Euler, or implicit in "
               "velocity."),
     sdk::Int("substeps", 1, {1, 1000},

@@ -32,3 +32,11 @@ if(TARGET choreo_spring_mesh AND TARGET choreo_obstacles)
   target_link_libraries(choreo_bench_snake PRIVATE choreo::core benchmark::benchmark choreo_flags)
   add_dependencies(choreo_bench_snake choreo_spring_mesh choreo_obstacles choreo_integrators choreo_environments)
 endif()
+
+# articulated characters: a 20-link chain against MuJoCo's mj_step, and the standing human
+if(TARGET choreo_articulated AND CHOREO_WITH_MUJOCO)
+  add_executable(choreo_bench_character character_bench.cc)
+  target_link_libraries(choreo_bench_character PRIVATE choreo::core benchmark::benchmark choreo_flags
+    choreo_libmujoco)
+  add_dependencies(choreo_bench_character choreo_articulated choreo_integrators choreo_environments)
+endif()

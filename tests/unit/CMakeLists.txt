@@ -37,7 +37,7 @@ if(CHOREO_WITH_EMBREE)
 endif()
 if(CHOREO_WITH_MUJOCO)
   # the MJCF import is checked against MuJoCo's own forward kinematics
-  target_link_libraries(choreo_unit_tests PRIVATE choreo_mujoco)
+  target_link_libraries(choreo_unit_tests PRIVATE choreo_libmujoco)
   target_compile_definitions(choreo_unit_tests PRIVATE CHOREO_HAVE_MUJOCO=1
     CHOREO_MUJOCO_MODEL_DIR="/usr/share/mujoco/model")
 endif()

@@ -19,8 +19,10 @@ import sys as _sys
 
 from . import _choreo
 from ._choreo import SceneError
+from .character import Character, CharacterError
 
-__all__ = ["World", "Handle", "ObjectProxy", "SceneError", "load", "plugins", "ABI_VERSION"]
+__all__ = ["World", "Handle", "ObjectProxy", "SceneError", "Character", "CharacterError", "load", "plugins",
+           "ABI_VERSION"]
 __version__ = _choreo.__version__
 ABI_VERSION = _choreo.ABI_VERSION
 
@@ -183,6 +185,8 @@ class World:
         `integrator` overrides the world's integrator for a simulator.
         """
         file, line = _caller()
+        # a Character built in the script travels as the MJCF file it writes
+        params = {k: (_os.fspath(v) if isinstance(v, Character) else v) for k, v in params.items()}
         index, generation = self._w.add(type_id, name or "", params, file, line, integrator or "",
                                         integrator_params or {})
         actual = self._w.objects()[index]["name"]

@@ -1,0 +1,208 @@
+"""Articulated characters through the scene API: energy and momentum conservation, the articulated
+engine against MuJoCo, a dropped body coming to rest, and bad input (issue: articulated characters).
+ABA against CRBA + RNEA and the kinematic derivatives are C++ tests (plugins/articulated/tests,
+tests/unit/sdk)."""
+
+import math
+import os
+import unittest
+
+import numpy as np
+
+import choreo
+from helpers import TempDirMixin, run_choreo, write_scene
+
+ENGINES = ("choreo.articulated.character", "choreo.mujoco.character")
+
+
+def has_engine(type_id):
+    return any(f["id"] == type_id for f in choreo.plugins())
+
+
+def hinge_chain(links=5, length=0.3, mass=1.0, radius=0.02):
+    """An undamped chain of uniform rods hinged about y, hanging from (0, 0, 2)."""
+    c = choreo.Character(f"chain{links}")
+    parent = None
+    for i in range(links):
+        i_long = 0.5 * mass * radius * radius
+        i_tr = mass * length * length / 12.0 + 0.25 * mass * radius * radius
+        c.body(f"link{i}", parent=parent, joint="hinge", axis=(0, 1, 0),
+               pos=(0, 0, 2.0) if parent is None else (0, 0, -length), mass=mass,
+               com=(0, 0, -length / 2), inertia=(i_tr, i_tr, i_long),
+               capsule=((0, 0, 0), (0, 0, -length), radius))
+        parent = f"link{i}"
+    return c
+
+
+def floating_body():
+    """A free root with a ball-jointed and a hinged child: rotation, translation, quaternions."""
+    c = choreo.Character("floater")
+    c.body("torso", joint="free", pos=(0, 0, 1), mass=10.0, com=(0.01, 0.02, 0.1),
+           inertia=(0.3, 0.25, 0.1), capsule=((0, 0, -0.2), (0, 0, 0.3), 0.12))
+    c.body("arm", parent="torso", joint="ball", pos=(0.0, 0.2, 0.25), mass=2.0, com=(0, 0.15, 0),
+           inertia=(0.02, 0.003, 0.02), capsule=((0, 0, 0), (0, 0.3, 0), 0.04))
+    c.body("hand", parent="arm", joint="hinge", axis=(1, 0, 0), pos=(0, 0.3, 0), mass=0.5,
+           com=(0, 0.05, 0), inertia=(0.001, 0.0005, 0.001))
+    c.body("leg", parent="torso", joint="euler3", pos=(0, -0.1, -0.2), mass=4.0, com=(0, 0, -0.2),
+           inertia=(0.05, 0.05, 0.01), capsule=((0, 0, 0), (0, 0, -0.4), 0.06))
+    return c
+
+
+def box_body(half=(0.2, 0.15, 0.1), mass=5.0, z=0.5):
+    c = choreo.Character("box")
+    hx, hy, hz = half
+    c.body("box", joint="free", pos=(0, 0, z), mass=mass,
+           inertia=(mass / 3 * (hy * hy + hz * hz), mass / 3 * (hx * hx + hz * hz), mass / 3 * (hx * hx + hy * hy)))
+    for sx in (-1, 1):
+        for sy in (-1, 1):
+            for sz in (-1, 1):
+                c.contact("box", (sx * hx, sy * hy, sz * hz), radius=0.01)
+    return c
+
+
+def energy_series(integrator, dt, seconds):
+    world = choreo.World(dt=dt, ground=None)
+    world.use_integrator(integrator)
+    chain = world.add("choreo.articulated.character", name="chain", model=hinge_chain(),
+                      q0=[1.2, -0.4, 0.3, 0.8, -0.2])
+    energies = []
+    for _ in range(int(round(seconds / dt / 10))):
+        world.step(10)
+        energies.append(float(world.get(chain).energy()))
+    return np.array(energies)
+
+
+class ConservationTest(unittest.TestCase):
+    def test_undamped_chain_energy_rk4_conserved_semi_implicit_bounded(self):
+        e = energy_series("choreo.integrators.rk4", 1e-3, 5.0)
+        scale = np.max(np.abs(e - e.min())) + abs(e[0])
+        drift = np.max(np.abs(e - e[0])) / scale
+        self.assertLess(drift, 1e-6, f"RK4 energy drift {drift:.3g}")
+        e = energy_series("choreo.integrators.semi_implicit_euler", 1e-3, 5.0)
+        dev = np.abs(e - e[0]) / scale
+        half = len(dev) // 2
+        # symplectic: the error oscillates without growing
+        self.assertLess(dev.max(), 2e-2, f"semi-implicit Euler energy error {dev.max():.3g}")
+        self.assertLess(dev[half:].max(), 2.0 * dev[:half].max() + 1e-9)
+
+    def test_free_floating_momentum_conserved_in_zero_gravity(self):
+        for engine in ENGINES:
+            if not has_engine(engine):
+                continue
+            with self.subTest(engine=engine):
+                # RK4 conserves only linear invariants exactly; momenta are nonlinear in (q, v),
+                # and the stage velocities of ball and free joints are retracted without the dexp
+                # correction, which makes RK4 second order there: 7e-7 at dt = 1e-3, 7e-9 at 1e-4
+                world = choreo.World(dt=2e-5, gravity=(0, 0, 0), ground=None)
+                world.use_integrator("choreo.integrators.rk4")
+                extra = {"mujoco_integrator": "rk4"} if "mujoco" in engine else {}
+                body = world.add(engine, name="floater", model=floating_body(), ground_contact=False,
+                                 qdot0=[0.3, -0.2, 0.5, 1.5, -2.0, 0.7, 3.0, -1.0, 2.0, 4.0, 1.0, -2.0, 0.5],
+                                 **extra)
+                p0 = world.get(body).linear_momentum()
+                l0 = world.get(body).angular_momentum()
+                world.run(until=1.0)
+                p1 = world.get(body).linear_momentum()
+                l1 = world.get(body).angular_momentum()
+                self.assertLess(np.linalg.norm(p1 - p0) / np.linalg.norm(p0), 1e-9, f"P {p0} -> {p1}")
+                self.assertLess(np.linalg.norm(l1 - l0) / np.linalg.norm(l0), 1e-9, f"L {l0} -> {l1}")
+                # the centre of mass moves in a straight line at P/m
+                self.assertGreater(np.linalg.norm(world.get(body).qdot()), 1.0)
+
+
+@unittest.skipUnless(has_engine("choreo.mujoco.character"), "built without MuJoCo")
+class EngineAgreementTest(unittest.TestCase):
+    def test_pendulum_chains_agree_with_mujoco(self):
+        for links in (1, 3, 8):
+            with self.subTest(links=links):
+                trajectories = []
+                for engine in ENGINES:
+                    world = choreo.World(dt=1e-4, ground=None)
+                    world.use_integrator("choreo.integrators.rk4")
+                    q0 = [0.9 * (-1) ** i / (1 + i) for i in range(links)]
+                    extra = {"mujoco_integrator": "rk4"} if "mujoco" in engine else {}
+                    chain = world.add(engine, name="chain", model=hinge_chain(links), q0=q0, **extra)
+                    samples = []
+                    for _ in range(100):
+                        world.step(100)
+                        samples.append(world.get(chain).q())
+                    trajectories.append(np.array(samples))
+                diff = np.max(np.abs(trajectories[0] - trajectories[1]))
+                self.assertLess(diff, 1e-6, f"{links} links: max |q_articulated - q_mujoco| = {diff:.3g} rad")
+
+
+class ContactTest(unittest.TestCase):
+    PENETRATION_BOUND = 2e-3  # m: documented in docs/techniques/characters.md
+
+    def test_dropped_box_comes_to_rest_on_the_ground(self):
+        world = choreo.World(dt=1e-3)
+        world.use_integrator("choreo.integrators.semi_implicit_euler")
+        box = world.add("choreo.articulated.character", name="box", model=box_body(), yaw=0.3,
+                        qdot0=[0.5, 0.0, 0.0, 0.4, -0.3, 1.0])
+        world.run(until=4.0)
+        proxy = world.get(box)
+        speed = np.linalg.norm(proxy.qdot())
+        heights = proxy.contact_heights()
+        self.assertLess(speed, 1e-3, f"still moving at {speed:.3g}")
+        self.assertLess(-heights.min(), self.PENETRATION_BOUND)
+        self.assertGreater(-heights.min(), 0.0)  # resting on penalty springs: slightly in
+        # the bottom four corners carry the weight, the top four are in the air
+        self.assertEqual(int(np.sum(heights < 0.0)), 4)
+        # static balance: 5 kg · 9.81 = the springs' total push (each at the stiffness in use,
+        # which the plugin may lower for a stable step)
+        k = proxy.contact_gains()[:, 0]
+        down = heights < 0.0
+        self.assertAlmostEqual(float(-(heights[down] * k[down]).sum()), 5.0 * 9.81, delta=0.05)
+
+
+class BadInputTest(TempDirMixin, unittest.TestCase):
+    def test_builder_errors_name_body_and_value(self):
+        c = choreo.Character("bad")
+        c.body("root", joint="free", mass=1.0)
+        with self.assertRaisesRegex(choreo.CharacterError, r"body 'arm'.*parent 'torso' does not exist"):
+            c.body("arm", parent="torso")
+        with self.assertRaisesRegex(choreo.CharacterError, r"body 'leg'.*mass -2.0 kg.*must be > 0"):
+            c.body("leg", parent="root", mass=-2.0)
+        with self.assertRaisesRegex(choreo.CharacterError, r"body 'leg'.*mass 0(\.0)? kg"):
+            c.body("leg", parent="root", mass=0)
+        with self.assertRaisesRegex(choreo.CharacterError, r"not positive definite"):
+            c.body("leg", parent="root", inertia=(1.0, -0.1, 1.0))
+        with self.assertRaisesRegex(choreo.CharacterError, r"not positive definite"):
+            c.body("leg", parent="root", inertia=[[1, 2, 0], [2, 1, 0], [0, 0, 1]])
+
+    def test_mjcf_that_mujoco_rejects_passes_its_message_on(self):
+        path = os.path.join(self.tmp, "broken.xml")
+        with open(path, "w") as f:
+            f.write('<mujoco><worldbody><body name="a"><joint type="hinge"/>'
+                    '<geom type="sphere" size="0.1"/></body></worldbody>\n<bogus/></mujoco>\n')
+        world = choreo.World(dt=1e-3)
+        world.add("choreo.articulated.character", name="x", model=path)
+        with self.assertRaises(choreo.SceneError) as ctx:
+            world.check()
+        msg = str(ctx.exception)
+        self.assertIn("broken.xml", msg)
+        self.assertIn("MuJoCo", msg)
+        self.assertIn("bogus", msg)
+
+    def test_unknown_model_lists_the_built_in_names(self):
+        world = choreo.World(dt=1e-3)
+        world.add("choreo.articulated.character", name="x", model="humanoid_42")
+        with self.assertRaisesRegex(choreo.SceneError, r"humanoid_42.*rig_hinge"):
+            world.check()
+
+    def test_wrong_length_q0_names_the_lengths(self):
+        world = choreo.World(dt=1e-3, ground=None)
+        world.add("choreo.articulated.character", name="x", model=hinge_chain(3), q0=[0.1, 0.2])
+        with self.assertRaisesRegex(choreo.SceneError, r"q0.*needs 3 values.*got 2"):
+            world.check()
+
+    def test_set_q_checks_its_length(self):
+        world = choreo.World(dt=1e-3, ground=None)
+        chain = world.add("choreo.articulated.character", name="x", model=hinge_chain(3))
+        world.step(1)
+        with self.assertRaisesRegex(Exception, r"set_q.*needs 3 values.*link0"):
+            world.get(chain).set_q([0.0] * 4)
+
+
+if __name__ == "__main__":
+    unittest.main()
