@@ -209,8 +209,10 @@ void ArticulatedCharacter::ContactForces(sdk::ConstStateView state, DynamicsWork
 void ArticulatedCharacter::Accelerations(const sdk::StepContext& ctx, sdk::ConstStateView state,
                                          std::span<const double> commands,
                                          std::span<double> out_a) {
-  dyn_.Kinematics(state.q.data(), state.v.data(), ws_);
-  ContactForces(state, ws_);
+  // world poses serve the contacts only
+  const bool contacts = contact_.ground && !planes_.empty() && !model_.contacts.empty();
+  dyn_.Kinematics(state.q.data(), state.v.data(), ws_, contacts);
+  if (contacts) ContactForces(state, ws_);
   JointForces(state, commands, tau_.data());
   dyn_.ForwardDynamics(tau_.data(), Eigen::Vector3d(ctx.gravity.x, ctx.gravity.y, ctx.gravity.z),
                        ws_, out_a.data());

@@ -1,6 +1,8 @@
 // ABA, CRBA and RNEA over the expanded links (see dynamics.h).
 #include "dynamics.h"
 
+#include <cmath>
+
 #include <Eigen/Cholesky>
 #include <Eigen/Geometry>
 #include <Eigen/LU>
@@ -17,16 +19,103 @@ Eigen::Matrix3d Skew(const Eigen::Vector3d& x) {
   return m;
 }
 
-// the Plücker transform from parent to link coordinates of a link whose axes are R and origin r
-// in the parent frame
-Matrix6 Plucker(const Eigen::Matrix3d& R, const Eigen::Vector3d& r) {
-  Matrix6 X;
-  const Eigen::Matrix3d Rt = R.transpose();
-  X.topLeftCorner<3, 3>() = Rt;
-  X.topRightCorner<3, 3>().setZero();
-  X.bottomLeftCorner<3, 3>() = -Rt * Skew(r);
-  X.bottomRightCorner<3, 3>() = Rt;
-  return X;
+// Spatial transforms between a parent frame and a link whose axes are R and origin r in the
+// parent frame, written with 3×3 blocks (the 6×6 Plücker matrix X = [Rᵀ 0; −Rᵀ[r]× Rᵀ] costs
+// several times more). Motion vectors go parent → link, forces and inertias link → parent.
+
+// Rᵀ·x, R·x and R·X·Rᵀ; an elementary rotation about axis K touches two rows and columns only,
+// with the indices fixed at compile time so the code stays straight-line
+template <int K>
+Eigen::Vector3d RotateToLinkK(double c, double s, const Eigen::Vector3d& x) {
+  constexpr int i = (K + 1) % 3, j = (K + 2) % 3;
+  Eigen::Vector3d out;
+  out[K] = x[K];
+  out[i] = c * x[i] + s * x[j];
+  out[j] = -s * x[i] + c * x[j];
+  return out;
+}
+Eigen::Vector3d RotateToLink(const LinkTransform& T, const Eigen::Vector3d& x) {
+  switch (T.axis) {
+    case 0: return RotateToLinkK<0>(T.c, T.s, x);
+    case 1: return RotateToLinkK<1>(T.c, T.s, x);
+    case 2: return RotateToLinkK<2>(T.c, T.s, x);
+    default: return T.R.transpose() * x;
+  }
+}
+Eigen::Vector3d RotateToParent(const LinkTransform& T, const Eigen::Vector3d& x) {
+  switch (T.axis) {
+    case 0: return RotateToLinkK<0>(T.c, -T.s, x);
+    case 1: return RotateToLinkK<1>(T.c, -T.s, x);
+    case 2: return RotateToLinkK<2>(T.c, -T.s, x);
+    default: return T.R * x;
+  }
+}
+template <int K>
+Eigen::Matrix3d ConjugateK(double c, double s, const Eigen::Matrix3d& X) {
+  constexpr int i = (K + 1) % 3, j = (K + 2) % 3;
+  Eigen::Matrix3d Y;  // R·X: rows i and j mix
+  for (int col = 0; col < 3; ++col) {
+    Y(K, col) = X(K, col);
+    Y(i, col) = c * X(i, col) - s * X(j, col);
+    Y(j, col) = s * X(i, col) + c * X(j, col);
+  }
+  Eigen::Matrix3d Z;  // (R·X)·Rᵀ: columns i and j mix
+  for (int row = 0; row < 3; ++row) {
+    Z(row, K) = Y(row, K);
+    Z(row, i) = c * Y(row, i) - s * Y(row, j);
+    Z(row, j) = s * Y(row, i) + c * Y(row, j);
+  }
+  return Z;
+}
+Eigen::Matrix3d Conjugate(const LinkTransform& T, const Eigen::Matrix3d& X) {
+  switch (T.axis) {
+    case 0: return ConjugateK<0>(T.c, T.s, X);
+    case 1: return ConjugateK<1>(T.c, T.s, X);
+    case 2: return ConjugateK<2>(T.c, T.s, X);
+    default: {
+      Eigen::Matrix3d out;
+      out.noalias() = T.R * X * T.R.transpose();
+      return out;
+    }
+  }
+}
+
+Vector6 MotionToLink(const LinkTransform& T, const Vector6& m) {
+  Vector6 out;
+  const Eigen::Vector3d w = m.head<3>();
+  out.head<3>() = RotateToLink(T, w);
+  out.tail<3>() = RotateToLink(T, m.tail<3>() - T.r.cross(w));
+  return out;
+}
+
+Vector6 ForceToParent(const LinkTransform& T, const Vector6& f) {
+  Vector6 out;
+  const Eigen::Vector3d force = RotateToParent(T, f.tail<3>());
+  out.head<3>() = RotateToParent(T, f.head<3>()) + T.r.cross(force);
+  out.tail<3>() = force;
+  return out;
+}
+
+// [r]× X, column by column
+Eigen::Matrix3d CrossColumns(const Eigen::Vector3d& r, const Eigen::Matrix3d& X) {
+  Eigen::Matrix3d out;
+  for (int j = 0; j < 3; ++j) out.col(j) = r.cross(X.col(j));
+  return out;
+}
+
+// Xᵀ I X for a symmetric spatial inertia I = [A B; Bᵀ M] in link coordinates: rotate the blocks,
+// then shift by r: A' = A − B[r] + [r]Bᵀ − [r]M[r], B' = B + [r]M, M' = M
+void AddInertiaToParent(const LinkTransform& T, const Matrix6& I, Matrix6& out) {
+  const Eigen::Matrix3d A = Conjugate(T, I.topLeftCorner<3, 3>());
+  const Eigen::Matrix3d B = Conjugate(T, I.topRightCorner<3, 3>());
+  const Eigen::Matrix3d M = Conjugate(T, I.bottomRightCorner<3, 3>());
+  const Eigen::Matrix3d Bp = B + CrossColumns(T.r, M);
+  // A − Bp·[r] + [r]·Bᵀ, with X·[r] = −([r]·Xᵀ)ᵀ
+  const Eigen::Matrix3d Ap = A + CrossColumns(T.r, Bp.transpose()).transpose() + CrossColumns(T.r, B.transpose());
+  out.topLeftCorner<3, 3>() += Ap;
+  out.topRightCorner<3, 3>() += Bp;
+  out.bottomLeftCorner<3, 3>() += Bp.transpose();
+  out.bottomRightCorner<3, 3>() += M;
 }
 
 // v ×m w (motion cross product)
@@ -58,7 +147,7 @@ Matrix6 SpatialInertia(double m, const Eigen::Vector3d& c, const Eigen::Matrix3d
 }
 
 // the motion subspace of a link kind, padded to three columns with zeros
-Eigen::Matrix<double, 6, 3> Subspace(const Dynamics::Link& l) {
+Eigen::Matrix<double, 6, 3> MakeSubspace(const Dynamics::Link& l) {
   Eigen::Matrix<double, 6, 3> S = Eigen::Matrix<double, 6, 3>::Zero();
   switch (l.kind) {
     case Dynamics::LinkKind::kFixed: break;
@@ -92,6 +181,15 @@ Dynamics::Dynamics(const sdk::CharacterModel& model) : nv_(model.nv) {
       l.q = q;
       l.v = v;
       l.ndof = ndof;
+      l.S = MakeSubspace(l);
+      if (kind == LinkKind::kRevolute && R == Eigen::Matrix3d::Identity()) {
+        for (int k = 0; k < 3; ++k) {
+          if (std::abs(axis[k]) == 1.0 && axis.squaredNorm() == 1.0) {
+            l.elementary_axis = k;
+            l.elementary_sign = axis[k];
+          }
+        }
+      }
       links_.push_back(l);
       return static_cast<int>(links_.size()) - 1;
     };
@@ -132,8 +230,8 @@ Dynamics::Dynamics(const sdk::CharacterModel& model) : nv_(model.nv) {
 
 void Dynamics::Resize(DynamicsWorkspace& ws) const {
   const size_t n = links_.size();
-  if (ws.X.size() == n) return;
-  ws.X.resize(n);
+  if (ws.T.size() == n) return;
+  ws.T.resize(n);
   ws.R.resize(n);
   ws.p.resize(n);
   ws.v.resize(n);
@@ -175,28 +273,48 @@ void Dynamics::JointTransform(const Link& l, const double* q, Eigen::Matrix3d& R
   }
 }
 
-void Dynamics::Kinematics(const double* q, const double* v, DynamicsWorkspace& ws) const {
+[[gnu::flatten]] void Dynamics::Kinematics(const double* q, const double* v, DynamicsWorkspace& ws,
+                          bool world_poses) const {
   Resize(ws);
   for (size_t i = 0; i < links_.size(); ++i) {
     const Link& l = links_[i];
-    Eigen::Matrix3d RJ;
-    Eigen::Vector3d rJ;
-    JointTransform(l, q, RJ, rJ);
-    const Eigen::Matrix3d R = l.R_tree * RJ;
-    const Eigen::Vector3d r = l.r_tree + l.R_tree * rJ;
-    ws.X[i] = Plucker(R, r);
+    LinkTransform& T = ws.T[i];
+    if (l.elementary_axis >= 0) {
+      const double angle = l.elementary_sign * q[l.q];
+      T.axis = l.elementary_axis;
+      T.c = std::cos(angle);
+      T.s = std::sin(angle);
+      const int a = T.axis, b = (a + 1) % 3, d = (a + 2) % 3;
+      T.R.setZero();
+      T.R(a, a) = 1.0;
+      T.R(b, b) = T.c, T.R(b, d) = -T.s, T.R(d, b) = T.s, T.R(d, d) = T.c;
+      T.r = l.r_tree;
+    } else {
+      Eigen::Matrix3d RJ;
+      Eigen::Vector3d rJ;
+      JointTransform(l, q, RJ, rJ);
+      T.axis = -1;
+      T.R.noalias() = l.R_tree * RJ;
+      T.r = l.r_tree;
+      T.r.noalias() += l.R_tree * rJ;
+    }
+    const Eigen::Matrix3d& R = T.R;
+    const Eigen::Vector3d& r = T.r;
     Vector6 vJ = Vector6::Zero();
-    if (l.ndof > 0) {
-      const Eigen::Matrix<double, 6, 3> S = Subspace(l);
-      Eigen::Vector3d qd = Eigen::Vector3d::Zero();
-      for (int k = 0; k < l.ndof; ++k) qd[k] = v[l.v + k];
-      vJ = S * qd;
+    const double* qd = v + l.v;
+    switch (l.ndof) {
+      case 0: break;
+      case 1: vJ = l.S.col(0) * qd[0]; break;
+      default: vJ.noalias() = l.S * Eigen::Vector3d(qd[0], qd[1], qd[2]); break;
     }
     if (l.parent >= 0) {
       const size_t p = static_cast<size_t>(l.parent);
-      ws.R[i] = ws.R[p] * R;
-      ws.p[i] = ws.p[p] + ws.R[p] * r;
-      ws.v[i] = ws.X[i] * ws.v[p] + vJ;
+      if (world_poses) {
+        ws.R[i].noalias() = ws.R[p] * R;
+        ws.p[i] = ws.p[p];
+        ws.p[i].noalias() += ws.R[p] * r;
+      }
+      ws.v[i] = MotionToLink(T, ws.v[p]) + vJ;
     } else {
       ws.R[i] = R;
       ws.p[i] = r;
@@ -207,7 +325,7 @@ void Dynamics::Kinematics(const double* q, const double* v, DynamicsWorkspace& w
   }
 }
 
-void Dynamics::ForwardDynamics(const double* tau, const Eigen::Vector3d& gravity,
+[[gnu::flatten]] void Dynamics::ForwardDynamics(const double* tau, const Eigen::Vector3d& gravity,
                                DynamicsWorkspace& ws, double* qdd) const {
   const size_t n = links_.size();
   for (size_t i = 0; i < n; ++i) {
@@ -217,47 +335,78 @@ void Dynamics::ForwardDynamics(const double* tau, const Eigen::Vector3d& gravity
   }
   for (size_t ii = n; ii-- > 0;) {
     const Link& l = links_[ii];
-    Matrix6 Ia = ws.IA[ii];
+    Matrix6& IA = ws.IA[ii];
     Vector6 pa = ws.pA[ii];
-    if (l.ndof > 0) {
-      const Eigen::Matrix<double, 6, 3> S = Subspace(l);
-      ws.U[ii] = ws.IA[ii] * S;
-      Eigen::Matrix3d D = S.transpose() * ws.U[ii];
-      Eigen::Vector3d u = -S.transpose() * ws.pA[ii];
-      for (int k = 0; k < 3; ++k) {
-        if (k < l.ndof) {
-          D(k, k) += armature_[static_cast<size_t>(l.v + k)];
-          u[k] += tau[l.v + k];
+    if (l.ndof == 1) {
+      // one column: U and D are a vector and a scalar
+      auto U = ws.U[ii].col(0);
+      double D, u;
+      if (l.elementary_axis >= 0) {
+        // S = ±e_k: IA·S is a column of IA
+        const int k = l.elementary_axis;
+        U = l.elementary_sign * IA.col(k);
+        D = IA(k, k) + armature_[static_cast<size_t>(l.v)];
+        u = tau[l.v] - l.elementary_sign * ws.pA[ii][k];
+      } else {
+        if (l.kind == LinkKind::kRevolute) {
+          U.noalias() = IA.leftCols<3>() * l.axis;  // S = [axis; 0]
         } else {
-          D(k, k) = 1.0;  // padding: an unused column of S contributes nothing
+          U.noalias() = IA.rightCols<3>() * l.axis;  // S = [0; axis]
         }
+        D = l.S.col(0).dot(U) + armature_[static_cast<size_t>(l.v)];
+        u = tau[l.v] - l.S.col(0).dot(ws.pA[ii]);
+      }
+      ws.Dinv[ii](0, 0) = 1.0 / D;
+      ws.u[ii][0] = u;
+      const Vector6 Ud = U / D;
+      IA.noalias() -= Ud * U.transpose();
+      pa.noalias() += IA * ws.c[ii];
+      pa += Ud * u;
+    } else if (l.ndof == 3) {
+      auto& U = ws.U[ii];
+      // ball: S = [1; 0], translation: S = [0; 1], so IA·S is a block of IA
+      if (l.kind == LinkKind::kBall) {
+        U = IA.leftCols<3>();
+      } else {
+        U = IA.rightCols<3>();
+      }
+      Eigen::Matrix3d D = l.kind == LinkKind::kBall ? Eigen::Matrix3d(U.topRows<3>())
+                                                    : Eigen::Matrix3d(U.bottomRows<3>());
+      Eigen::Vector3d u = l.kind == LinkKind::kBall ? Eigen::Vector3d(-ws.pA[ii].head<3>())
+                                                    : Eigen::Vector3d(-ws.pA[ii].tail<3>());
+      for (int k = 0; k < 3; ++k) {
+        D(k, k) += armature_[static_cast<size_t>(l.v + k)];
+        u[k] += tau[l.v + k];
       }
       ws.Dinv[ii] = D.inverse();
       ws.u[ii] = u;
-      const Eigen::Matrix<double, 6, 3> UD = ws.U[ii] * ws.Dinv[ii];
-      Ia.noalias() -= UD * ws.U[ii].transpose();
-      pa += Ia * ws.c[ii] + UD * u;
+      const Eigen::Matrix<double, 6, 3> UD = U * ws.Dinv[ii];
+      IA.noalias() -= UD * U.transpose();
+      pa.noalias() += IA * ws.c[ii];
+      pa.noalias() += UD * u;
     } else {
-      pa += Ia * ws.c[ii];
+      pa.noalias() += IA * ws.c[ii];
     }
     if (l.parent >= 0) {
       const size_t p = static_cast<size_t>(l.parent);
-      const Matrix6& X = ws.X[ii];
-      ws.IA[p].noalias() += X.transpose() * Ia * X;
-      ws.pA[p].noalias() += X.transpose() * pa;
+      AddInertiaToParent(ws.T[ii], IA, ws.IA[p]);
+      ws.pA[p] += ForceToParent(ws.T[ii], pa);
     }
   }
   Vector6 a_base = Vector6::Zero();
   a_base.tail<3>() = -gravity;  // the base accelerates upwards instead of gravity acting
   for (size_t i = 0; i < n; ++i) {
     const Link& l = links_[i];
-    const Vector6 a_parent = l.parent >= 0 ? ws.a[static_cast<size_t>(l.parent)] : a_base;
-    Vector6 a = ws.X[i] * a_parent + ws.c[i];
-    if (l.ndof > 0) {
-      const Eigen::Matrix<double, 6, 3> S = Subspace(l);
+    const Vector6& a_parent = l.parent >= 0 ? ws.a[static_cast<size_t>(l.parent)] : a_base;
+    Vector6 a = MotionToLink(ws.T[i], a_parent) + ws.c[i];
+    if (l.ndof == 1) {
+      const double x = ws.Dinv[i](0, 0) * (ws.u[i][0] - ws.U[i].col(0).dot(a));
+      qdd[l.v] = x;
+      a += l.S.col(0) * x;
+    } else if (l.ndof == 3) {
       const Eigen::Vector3d x = ws.Dinv[i] * (ws.u[i] - ws.U[i].transpose() * a);
-      for (int k = 0; k < l.ndof; ++k) qdd[l.v + k] = x[k];
-      a += S * x;
+      for (int k = 0; k < 3; ++k) qdd[l.v + k] = x[k];
+      a.noalias() += l.S * x;
     }
     ws.a[i] = a;
   }
@@ -272,24 +421,24 @@ void Dynamics::MassMatrix(const double* q, Eigen::MatrixXd& H) const {
   for (size_t i = 0; i < n; ++i) Ic[i] = links_[i].inertia;
   for (size_t i = n; i-- > 0;) {
     if (links_[i].parent >= 0) {
-      Ic[static_cast<size_t>(links_[i].parent)] += ws.X[i].transpose() * Ic[i] * ws.X[i];
+      AddInertiaToParent(ws.T[i], Ic[i], Ic[static_cast<size_t>(links_[i].parent)]);
     }
   }
   H.setZero(nv_, nv_);
   for (size_t i = 0; i < n; ++i) {
     const Link& li = links_[i];
     if (li.ndof == 0) continue;
-    const Eigen::Matrix<double, 6, 3> Si = Subspace(li);
+    const Eigen::Matrix<double, 6, 3> Si = li.S;
     Eigen::Matrix<double, 6, 3> F = Ic[i] * Si;
     H.block(li.v, li.v, li.ndof, li.ndof) = (Si.transpose() * F).topLeftCorner(li.ndof, li.ndof);
     for (int k = 0; k < li.ndof; ++k) H(li.v + k, li.v + k) += armature_[static_cast<size_t>(li.v + k)];
     size_t j = i;
     while (links_[j].parent >= 0) {
-      F = ws.X[j].transpose() * F;
+      for (int k = 0; k < li.ndof; ++k) F.col(k) = ForceToParent(ws.T[j], F.col(k));
       j = static_cast<size_t>(links_[j].parent);
       const Link& lj = links_[j];
       if (lj.ndof == 0) continue;
-      const Eigen::Matrix<double, 6, 3> Sj = Subspace(lj);
+      const Eigen::Matrix<double, 6, 3> Sj = lj.S;
       const Eigen::Matrix3d block = F.transpose() * Sj;  // rows: i's dofs, columns: j's
       H.block(li.v, lj.v, li.ndof, lj.ndof) = block.topLeftCorner(li.ndof, lj.ndof);
       H.block(lj.v, li.v, lj.ndof, li.ndof) = block.topLeftCorner(li.ndof, lj.ndof).transpose();
@@ -312,11 +461,11 @@ void Dynamics::InverseDynamics(const double* q, const double* v, const double* q
   for (size_t i = 0; i < n; ++i) {
     const Link& l = links_[i];
     const Vector6 a_parent = l.parent >= 0 ? ws.a[static_cast<size_t>(l.parent)] : a_base;
-    Vector6 a = ws.X[i] * a_parent + ws.c[i];
+    Vector6 a = MotionToLink(ws.T[i], a_parent) + ws.c[i];
     if (l.ndof > 0) {
       Eigen::Vector3d x = Eigen::Vector3d::Zero();
       for (int k = 0; k < l.ndof; ++k) x[k] = qdd[l.v + k];
-      a += Subspace(l) * x;
+      a += l.S * x;
     }
     ws.a[i] = a;
     f[i] = l.inertia * a + CrossForce(ws.v[i], l.inertia * ws.v[i]) - ws.f_ext[i];
@@ -324,12 +473,12 @@ void Dynamics::InverseDynamics(const double* q, const double* v, const double* q
   for (size_t i = n; i-- > 0;) {
     const Link& l = links_[i];
     if (l.ndof > 0) {
-      const Eigen::Vector3d t = Subspace(l).transpose() * f[i];
+      const Eigen::Vector3d t = l.S.transpose() * f[i];
       for (int k = 0; k < l.ndof; ++k) {
         tau[l.v + k] = t[k] + armature_[static_cast<size_t>(l.v + k)] * qdd[l.v + k];
       }
     }
-    if (l.parent >= 0) f[static_cast<size_t>(l.parent)] += ws.X[i].transpose() * f[i];
+    if (l.parent >= 0) f[static_cast<size_t>(l.parent)] += ForceToParent(ws.T[i], f[i]);
   }
 }
 

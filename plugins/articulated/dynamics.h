@@ -28,15 +28,25 @@ struct LinkForce {
   Vector6 force = Vector6::Zero();
 };
 
+/// Where a link sits in its parent: axes R and origin r in the parent frame. A revolute link
+/// about a coordinate axis of an unrotated frame (most joints of most characters) also keeps the
+/// axis and the cosine and sine of its angle, so rotations cost a third of a general 3×3 product.
+struct LinkTransform {
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d r = Eigen::Vector3d::Zero();
+  int axis = -1;  // 0, 1, 2 when R is an elementary rotation about x, y, z; -1 otherwise
+  double c = 1.0, s = 0.0;
+};
+
 /// Per-link scratch of one evaluation; one per thread (or per object: Accelerations runs on one
 /// worker at a time for a given simulator).
 struct DynamicsWorkspace {
-  std::vector<Matrix6> X;         // parent → link transform
+  std::vector<LinkTransform> T;   // parent → link
   std::vector<Eigen::Matrix3d> R; // link orientation in the world
   std::vector<Eigen::Vector3d> p; // link origin in the world
   std::vector<Vector6> v, c, a, pA, u6;
   std::vector<Matrix6> IA;
-  std::vector<Eigen::Matrix<double, 6, 3>> U;
+  std::vector<Eigen::Matrix<double, 6, 3>> U;  // IA·S (ndof columns used)
   std::vector<Eigen::Matrix3d> Dinv;
   std::vector<Eigen::Vector3d> u;
   std::vector<Vector6> f_ext;
@@ -53,6 +63,9 @@ class Dynamics {
     Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();       // revolute / prismatic
     int q = 0, v = 0, ndof = 0;        // first coordinate and velocity in the model's q and v
     Matrix6 inertia = Matrix6::Zero(); // spatial inertia in link coordinates
+    Eigen::Matrix<double, 6, 3> S = Eigen::Matrix<double, 6, 3>::Zero();  // motion subspace
+    int elementary_axis = -1;          // revolute about ±x, ±y, ±z with R_tree = 1: the axis
+    double elementary_sign = 1.0;      // and the sign of the axis
     int body = -1;                     // the model body whose frame this link is (its last link)
   };
 
@@ -63,9 +76,11 @@ class Dynamics {
   int BodyLink(int body) const { return body_link_[static_cast<size_t>(body)]; }
   int nv() const { return nv_; }
 
-  /// Link transforms, world poses and spatial velocities at (q, v) into `ws` (ABA pass 1 and
-  /// what contact forces need). Must precede ForwardDynamics with the same state.
-  void Kinematics(const double* q, const double* v, DynamicsWorkspace& ws) const;
+  /// Link transforms, spatial velocities and (unless `world_poses` is false) world poses at
+  /// (q, v) into `ws`: ABA pass 1, and what contact forces need. Must precede ForwardDynamics
+  /// with the same state.
+  void Kinematics(const double* q, const double* v, DynamicsWorkspace& ws,
+                  bool world_poses = true) const;
   /// Forward dynamics: qdd (nv) for joint forces tau (nv), gravity, and the spatial forces
   /// ws.f_ext (link coordinates) — call Kinematics first. `armature` (nv) adds to the diagonal.
   void ForwardDynamics(const double* tau, const Eigen::Vector3d& gravity, DynamicsWorkspace& ws,

@@ -27,6 +27,7 @@ constexpr int kLinks = 20;
 constexpr double kDt = 1e-3;
 constexpr double kChainTarget = 2.0;
 constexpr double kHumanTarget = 100.0;
+constexpr int64_t kRestartEvery = 20000;  // steps (20 s) between restarts from the initial state
 
 const char* IntegratorId(int which) {
   return which == 0 ? "choreo.integrators.rk4" : "choreo.integrators.semi_implicit_euler";
@@ -38,7 +39,7 @@ std::string ChainFile() {
   if (!path.empty()) return path;
   std::string xml = "<mujoco model=\"chain20\"><compiler angle=\"radian\" inertiafromgeom=\"false\"/>\n"
                     "<option><flag contact=\"disable\"/></option><worldbody>\n";
-  const double l = 0.1, m = 0.5, r = 0.01;
+  const double l = 0.25, m = 1.0, r = 0.02;
   const double it = m * l * l / 12 + m * r * r / 4, il = m * r * r / 2;
   for (int i = 0; i < kLinks; ++i) {
     char body[512];
@@ -68,8 +69,17 @@ void BM_KernelChain(benchmark::State& state) {
                                   {{"model", ChainFile()}, {"q0", q0}, {"ground_contact", false}}, {});
   if (!added.ok()) return state.SkipWithError(added.status().message().c_str());
   if (auto ok = world.value()->Prepare(); !ok.ok()) return state.SkipWithError(ok.message().c_str());
+  const std::string start = world.value()->Snapshot();
+  int64_t n = 0;
   for (auto _ : state) {
     if (auto ok = world.value()->Step(1); !ok.ok()) return state.SkipWithError(ok.message().c_str());
+    if (++n % kRestartEvery == 0) {
+      // an undamped chain under a first-order integrator gains energy; start over before it
+      // blows up (MuJoCo's data is reset the same way below)
+      state.PauseTiming();
+      if (auto ok = world.value()->Restore(start); !ok.ok()) return state.SkipWithError(ok.message().c_str());
+      state.ResumeTiming();
+    }
   }
   state.SetItemsProcessed(state.iterations());
 }
@@ -82,7 +92,16 @@ void BM_MujocoChain(benchmark::State& state) {
   m->opt.integrator = state.range(0) == 0 ? mjINT_RK4 : mjINT_EULER;
   mjData* d = mj_makeData(m);
   d->qpos[0] = 1.0;
-  for (auto _ : state) mj_step(m, d);
+  int64_t n = 0;
+  for (auto _ : state) {
+    mj_step(m, d);
+    if (++n % kRestartEvery == 0) {
+      state.PauseTiming();
+      mj_resetData(m, d);
+      d->qpos[0] = 1.0;
+      state.ResumeTiming();
+    }
+  }
   if (!std::isfinite(d->qpos[0])) state.SkipWithError("MuJoCo blew up");
   state.SetItemsProcessed(state.iterations());
   mj_deleteData(d);
