@@ -68,15 +68,28 @@ void ArticulatedCharacter::FitToStep(double dt) {
   contact_c_.assign(nc, contact_.damping);
   limit_k_.assign(nv, contact_.limit_stiffness);
   limit_c_.assign(nv, contact_.limit_damping);
+  damping_.assign(nv, 0.0);
+  std::vector<bool> limited(nv, false);
+  for (size_t b = 0; b < model_.bodies.size(); ++b) {
+    const sdk::Joint& j = model_.bodies[b].joint;
+    for (int k = 0; k < sdk::JointNv(j.type); ++k) {
+      const size_t i = static_cast<size_t>(model_.v_index[b] + k);
+      damping_[i] = j.damping;
+      limited[i] = contact_.joint_limits && !j.lower.empty();
+    }
+  }
   if (!(dt > 0.0)) return;
   // at the start pose: k·dt² ≤ I/4 keeps ω·dt ≤ 1/2, c·dt ≤ I/2 keeps the damper explicit-stable
-  int lowered = 0;
+  int lowered = 0, damping_lowered = 0;
   const std::vector<double> inertia = dyn_.EffectiveInertias(q0_.data());
   for (size_t i = 0; i < nv; ++i) {
     const double k = std::min(limit_k_[i], 0.25 * inertia[i] / (dt * dt));
     const double c = std::min(limit_c_[i], 0.5 * inertia[i] / dt);
-    lowered += (k < limit_k_[i] || c < limit_c_[i]) ? 1 : 0;
+    lowered += limited[i] && (k < limit_k_[i] || c < limit_c_[i]) ? 1 : 0;
     limit_k_[i] = k, limit_c_[i] = c;
+    const double d = std::min(damping_[i], 0.5 * inertia[i] / dt);
+    damping_lowered += d < damping_[i] ? 1 : 0;
+    damping_[i] = d;
   }
   std::vector<int> per_body(model_.bodies.size(), 0);
   for (const sdk::ContactPoint& cp : model_.contacts) ++per_body[static_cast<size_t>(cp.body)];
@@ -91,12 +104,14 @@ void ArticulatedCharacter::FitToStep(double dt) {
     contacts_lowered += (k < contact_k_[c] || d < contact_c_[c]) ? 1 : 0;
     contact_k_[c] = k, contact_c_[c] = d;
   }
-  if ((lowered > 0 || contacts_lowered > 0) && host_) {
+  if ((lowered > 0 || contacts_lowered > 0 || damping_lowered > 0) && host_) {
     host_->Log(sdk::LogLevel::kInfo,
                "for a stable step of " + std::to_string(dt) + " s, the limit springs of " +
-                   std::to_string(lowered) + " velocities and the springs of " +
+                   std::to_string(lowered) + " limited velocities, the joint damping of " +
+                   std::to_string(damping_lowered) + " velocities and the springs of " +
                    std::to_string(contacts_lowered) +
-                   " contact points are softer than asked (probes 'limit_gains', 'contact_gains')");
+                   " contact points are softer than asked (probes 'limit_gains', 'joint_damping', "
+                   "'contact_gains')");
   }
 }
 
@@ -156,8 +171,8 @@ void ArticulatedCharacter::JointForces(sdk::ConstStateView state, std::span<cons
     const sdk::Joint& j = model_.bodies[b].joint;
     const int v0 = model_.v_index[b], q0 = model_.q_index[b];
     const int n = sdk::JointNv(j.type);
-    if (j.damping > 0.0) {
-      for (int k = 0; k < n; ++k) tau[v0 + k] -= j.damping * state.v[static_cast<size_t>(v0 + k)];
+    for (int k = 0; k < n; ++k) {
+      tau[v0 + k] -= damping_[static_cast<size_t>(v0 + k)] * state.v[static_cast<size_t>(v0 + k)];
     }
     if (contact_.joint_limits && !j.lower.empty()) {
       // revolute, prismatic and euler3 have q and v aligned one to one
@@ -366,6 +381,12 @@ void ArticulatedCharacter::DescribeInterface(sdk::Interface& out) {
                           v.data.clear();
                           for (size_t i = 0; i < limit_k_.size(); ++i) v.data.insert(v.data.end(), {limit_k_[i], limit_c_[i]});
                           v.shape = {static_cast<int64_t>(limit_k_.size()), 2};
+                        },
+                        false});
+  out.probes.push_back({"joint_damping", "Joint damping per velocity in use (nv), after the stability fit.",
+                        [this](sdk::ConstStateView, sdk::ProbeValue& v) {
+                          v.data = damping_;
+                          v.shape = {static_cast<int64_t>(damping_.size())};
                         },
                         false});
   out.probes.push_back({"mass_matrix", "Joint-space mass matrix H(q) (nv × nv), composite rigid body.",

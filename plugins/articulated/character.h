@@ -86,6 +86,7 @@ class ArticulatedCharacter final : public sdk::Simulator, public sdk::CharacterA
   std::vector<int> contact_link_;
   std::vector<double> contact_k_, contact_c_;  // per contact point, after FitToStep
   std::vector<double> limit_k_, limit_c_;      // per velocity, after FitToStep
+  std::vector<double> damping_;                // per velocity: joint damping, after FitToStep
   mutable DynamicsWorkspace ws_;  // scratch; a simulator is stepped by one thread at a time
   mutable std::vector<double> tau_;
 };

@@ -2,6 +2,9 @@
 #include "mujoco_character.h"
 
 #include <algorithm>
+#include <limits>
+#include <stdexcept>
+#include <string>
 
 #include "choreo/sdk/kinematics.h"
 
@@ -13,7 +16,25 @@ std::string MujocoIntegrator(const std::string& name) {
   if (name == "euler") return "Euler";
   if (name == "implicit") return "implicit";
   if (name == "rk4") return "RK4";
-  throw sdk::Error("parameter 'integrator' = '" + name + "' is not one of rk4|euler|implicit");
+  throw sdk::Error("parameter 'mujoco_integrator' = '" + name + "' is not one of rk4|euler|implicit");
+}
+
+// MuJoCo's default error handler ends the process. Errors become exceptions instead, which the
+// kernel's guard around every plugin call turns into a message naming the object (Debian builds
+// MuJoCo's C code with unwind tables, so the exception crosses its frames).
+[[noreturn]] void ThrowMujocoError(const char* message) {
+  throw std::runtime_error(std::string("MuJoCo error: ") + message);
+}
+
+struct InstallErrorHandler {
+  InstallErrorHandler() { mju_user_error = &ThrowMujocoError; }
+};
+const InstallErrorHandler kInstallErrorHandler;
+
+// MuJoCo resets its data and carries on when the state goes bad; these warnings say it did
+int BadStateWarnings(const mjData* d) {
+  return d->warning[mjWARN_BADQPOS].number + d->warning[mjWARN_BADQVEL].number +
+         d->warning[mjWARN_BADQACC].number;
 }
 
 }  // namespace
@@ -140,7 +161,14 @@ void MujocoCharacter::Step(const sdk::StepContext& ctx, sdk::StateView state,
   Load(ctx, state, commands);
   mjModel* m = mj_.model.get();
   mjData* d = data_.get();
+  const int bad_before = BadStateWarnings(d);
   for (int s = 0; s < settings_.substeps; ++s) mj_step(m, d);
+  if (BadStateWarnings(d) != bad_before) {
+    // MuJoCo blew up and silently reset: hand the kernel a NaN so its guard stops the run and
+    // names this simulator and step, instead of continuing from the reset pose
+    std::fill(state.v.begin(), state.v.end(), std::numeric_limits<double>::quiet_NaN());
+    return;
+  }
   // back to the character's order (MuJoCo keeps its quaternions normalised)
   for (size_t i = 0; i < mj_.qpos_of_q.size(); ++i) state.q[i] = d->qpos[mj_.qpos_of_q[i]];
   for (size_t i = 0; i < mj_.dof_of_v.size(); ++i) state.v[i] = d->qvel[mj_.dof_of_v[i]];

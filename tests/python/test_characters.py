@@ -78,12 +78,16 @@ class ConservationTest(unittest.TestCase):
         scale = np.max(np.abs(e - e.min())) + abs(e[0])
         drift = np.max(np.abs(e - e[0])) / scale
         self.assertLess(drift, 1e-6, f"RK4 energy drift {drift:.3g}")
-        e = energy_series("choreo.integrators.semi_implicit_euler", 1e-3, 5.0)
-        dev = np.abs(e - e[0]) / scale
-        half = len(dev) // 2
-        # symplectic: the error oscillates without growing
-        self.assertLess(dev.max(), 2e-2, f"semi-implicit Euler energy error {dev.max():.3g}")
-        self.assertLess(dev[half:].max(), 2.0 * dev[:half].max() + 1e-9)
+        # Semi-implicit Euler steps the velocity, not the momentum H(q)·v, so with a mass matrix
+        # that depends on q it is not symplectic: over 60 s the error wanders to about 12 % of E0
+        # (measured), then stays there. Bounded means: below 15 %, and the last 20 s reach no
+        # further than 1.25 × the 20 s before.
+        e = energy_series("choreo.integrators.semi_implicit_euler", 1e-3, 60.0)
+        dev = np.abs(e - e[0]) / abs(e[0])
+        third = len(dev) // 3
+        self.assertLess(dev.max(), 0.15, f"semi-implicit Euler energy error {dev.max():.3g} of E0")
+        self.assertLess(dev[2 * third:].max(), 1.25 * dev[third:2 * third].max(),
+                        f"energy error still growing: {dev[third:2 * third].max():.3g} then {dev[2 * third:].max():.3g}")
 
     def test_free_floating_momentum_conserved_in_zero_gravity(self):
         for engine in ENGINES:
@@ -132,7 +136,8 @@ class EngineAgreementTest(unittest.TestCase):
 
 
 class ContactTest(unittest.TestCase):
-    PENETRATION_BOUND = 2e-3  # m: documented in docs/techniques/characters.md
+    PENETRATION_BOUND = 2e-3  # m, the 5 kg box: documented in docs/techniques/characters.md
+    RAGDOLL_PENETRATION_BOUND = 5e-3  # m, the human lying on its (softened) contact springs
 
     def test_dropped_box_comes_to_rest_on_the_ground(self):
         world = choreo.World(dt=1e-3)
@@ -153,6 +158,23 @@ class ContactTest(unittest.TestCase):
         k = proxy.contact_gains()[:, 0]
         down = heights < 0.0
         self.assertAlmostEqual(float(-(heights[down] * k[down]).sum()), 5.0 * 9.81, delta=0.05)
+
+
+    def test_ragdoll_human_comes_to_rest(self):
+        # scenes/ragdoll_drop.py in short: the limp human (joint damping 1) dropped from 1 m
+        world = choreo.World(dt=5e-4)
+        world.use_integrator("choreo.integrators.semi_implicit_euler")
+        human = world.add("choreo.articulated.character", name="human", model="human",
+                          position=(0, 0, 1.0), yaw=0.4, joint_damping=1.0)
+        world.step(1)
+        qdot = world.get(human).qdot()
+        qdot[0], qdot[4] = 0.8, 2.0
+        world.get(human).set_qdot(qdot)
+        world.run(until=8.0)
+        p = world.get(human)
+        self.assertLess(np.abs(p.qdot()).max(), 1e-3)
+        self.assertLess(-p.contact_heights().min(), self.RAGDOLL_PENETRATION_BOUND)
+        self.assertLess(p.center_of_mass()[2], 0.15)  # lying down
 
 
 class BadInputTest(TempDirMixin, unittest.TestCase):
@@ -195,6 +217,13 @@ class BadInputTest(TempDirMixin, unittest.TestCase):
         world.add("choreo.articulated.character", name="x", model=hinge_chain(3), q0=[0.1, 0.2])
         with self.assertRaisesRegex(choreo.SceneError, r"q0.*needs 3 values.*got 2"):
             world.check()
+
+    @unittest.skipUnless(has_engine("choreo.mujoco.character"), "built without MuJoCo")
+    def test_mujoco_blowing_up_stops_the_run_instead_of_resetting(self):
+        world = choreo.World(dt=1e-3, ground=None)
+        world.add("choreo.mujoco.character", name="chain", model=hinge_chain(3), qdot0=[1e11, 0.0, 0.0])
+        with self.assertRaisesRegex(choreo.SceneError, r"'chain' \(choreo.mujoco.character.*step 0"):
+            world.step(5)
 
     def test_set_q_checks_its_length(self):
         world = choreo.World(dt=1e-3, ground=None)

@@ -130,6 +130,36 @@ INSTANTIATE_TEST_SUITE_P(Roots, DynamicsTest,
                            return std::string(info.param == JointType::kFree ? "Free" : "FreeEuler");
                          });
 
+TEST(DynamicsTest, CoordinateAxisHingesTakeTheFastPathAndAgree) {
+  // revolute joints about ±x, ±y, ±z in unrotated frames use the elementary-rotation code
+  CharacterModel m = MixedModel(9, JointType::kFree);
+  const Eigen::Vector3d axes[] = {Eigen::Vector3d::UnitX(), -Eigen::Vector3d::UnitY(),
+                                  Eigen::Vector3d::UnitZ(), -Eigen::Vector3d::UnitX()};
+  int k = 0;
+  for (Body& b : m.bodies) {
+    b.orientation = Eigen::Quaterniond::Identity();
+    if (b.joint.type == JointType::kRevolute) b.joint.axis = axes[k++ % 4];
+  }
+  ASSERT_TRUE(m.Validate().ok());
+  const Dynamics dyn(m);
+  int elementary = 0;
+  for (const Dynamics::Link& l : dyn.links()) elementary += l.elementary_axis >= 0 ? 1 : 0;
+  EXPECT_GE(elementary, 2 + 3);  // the two hinges and euler3's three links (z, x, y axes)
+  std::mt19937 rng(5);
+  std::vector<double> q, v;
+  RandomState(m, rng, q, v);
+  const Eigen::VectorXd tau = Eigen::VectorXd::Random(m.nv);
+  const Eigen::Vector3d g(0.0, 0.0, -9.81);
+  DynamicsWorkspace ws;
+  dyn.Kinematics(q.data(), v.data(), ws);
+  Eigen::VectorXd qdd(m.nv), C(m.nv), zero = Eigen::VectorXd::Zero(m.nv);
+  dyn.ForwardDynamics(tau.data(), g, ws, qdd.data());
+  Eigen::MatrixXd H;
+  dyn.MassMatrix(q.data(), H);
+  dyn.InverseDynamics(q.data(), v.data(), zero.data(), g, ws, C.data());
+  EXPECT_LT((qdd - H.ldlt().solve(tau - C)).norm(), 1e-9 * std::max(1.0, qdd.norm()));
+}
+
 TEST(DynamicsTest, SinglePendulumMatchesTheTextbook) {
   // a point-like bob of 2 kg at 0.5 m: θ̈ = −(g/l) sin θ − with a small rod inertia
   CharacterModel m;
