@@ -29,7 +29,7 @@ def chain():
     return c
 
 
-world = choreo.World(dt=DT, ground=None)
+world = choreo.World(dt=DT)  # the ground is scenery: the chains have no contact points
 world.use_integrator("choreo.integrators.rk4")
 q0 = [1.3, -0.6, 0.4, 0.9, -0.3]
 model = chain()
@@ -37,7 +37,7 @@ ours = world.add("choreo.articulated.character", name="articulated", model=model
                  position=(0, -0.6, 0))
 theirs = world.add("choreo.mujoco.character", name="mujoco", model=model, q0=q0,
                    position=(0, 0.6, 0), mujoco_integrator="rk4")
-world.camera(eye=(4.5, 0.0, 1.4), target=(0.0, 0.0, 1.3))
+world.camera(eye=(2.6, -4.2, 1.6), target=(0.0, 0.0, 1.2))
 world.record("pendulum_chain.chrec", every=100)
 
 e0 = world.get(ours).energy()

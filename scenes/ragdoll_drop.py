@@ -24,7 +24,7 @@ world.step(1)
 qdot = world.get(human).qdot()
 qdot[0], qdot[4] = 0.8, 2.0
 world.get(human).set_qdot(qdot)
-world.camera(eye=(4.0, -3.0, 1.6), target=(0.5, 0.3, 0.4))
+world.camera(eye=(2.2, -1.5, 1.0), target=(0.6, 0.2, 0.1))
 world.record("ragdoll_drop.chrec", every=20)
 
 landing = None
