@@ -14,11 +14,24 @@ Mistakes are reported here, at the line that made them: a parent that does not e
 repeated name, a mass that is not positive, an inertia that is not positive definite.
 """
 
+import atexit as _atexit
 import math as _math
 import os as _os
 import tempfile as _tempfile
 
 JOINTS = ("hinge", "slide", "ball", "free", "fixed", "euler3")
+
+
+_TEMPORARY_FILES = []
+
+
+@_atexit.register
+def _remove_temporary_files():
+    for path in _TEMPORARY_FILES:
+        try:
+            _os.remove(path)
+        except OSError:
+            pass
 
 
 class CharacterError(ValueError):
@@ -202,6 +215,7 @@ class Character:
                 return self._path
             fd, path = _tempfile.mkstemp(prefix=f"choreo-{self.name}-", suffix=".xml")
             _os.close(fd)
+            _TEMPORARY_FILES.append(path)  # removed when the interpreter exits
             self._path = path
         with open(path, "w") as out:
             out.write(self.mjcf())
