@@ -28,7 +28,7 @@ struct ContactSettings {
 class ArticulatedCharacter final : public sdk::Simulator, public sdk::CharacterAbility {
  public:
   ArticulatedCharacter(const sdk::Params& params, sdk::Host& host);
-  /// For tests: a model built in code, no host (no ground unless `planes` are given).
+  /// For tests: a model built in code, without a host (no ground unless AddPlane is called).
   ArticulatedCharacter(sdk::CharacterModel model, const ContactSettings& contact);
 
   sdk::StateLayout Layout() const override;

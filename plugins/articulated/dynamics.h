@@ -82,7 +82,7 @@ class Dynamics {
   void Kinematics(const double* q, const double* v, DynamicsWorkspace& ws,
                   bool world_poses = true) const;
   /// Forward dynamics: qdd (nv) for joint forces tau (nv), gravity, and the spatial forces
-  /// ws.f_ext (link coordinates) — call Kinematics first. `armature` (nv) adds to the diagonal.
+  /// ws.f_ext (link coordinates); call Kinematics first. Joint armature adds to the D blocks.
   void ForwardDynamics(const double* tau, const Eigen::Vector3d& gravity, DynamicsWorkspace& ws,
                        double* qdd) const;
   /// Joint-space mass matrix H(q) (nv × nv), composite-rigid-body algorithm, armature included.

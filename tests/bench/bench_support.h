@@ -2,7 +2,9 @@
 // collected by their reporters to print kernel/baseline ratios measured in the same process.
 #pragma once
 
+#include <algorithm>
 #include <string>
+#include <vector>
 
 #include <benchmark/benchmark.h>
 
@@ -21,6 +23,13 @@ inline double ToSeconds(double value, benchmark::TimeUnit unit) {
       return value;
   }
   return value;
+}
+
+/// The smallest of a benchmark's repetitions, registered as the "min" statistic
+/// (`->ComputeStatistics("min", bench::MinOf)`): Google Benchmark computes mean, median, stddev
+/// and cv only.
+inline double MinOf(const std::vector<double>& values) {
+  return *std::min_element(values.begin(), values.end());
 }
 
 /// The minimum and median of a benchmark's repetitions; a single run stands for both until the

@@ -81,6 +81,7 @@ void BM_KernelChain(benchmark::State& state) {
       state.ResumeTiming();
     }
   }
+  state.counters["com_z"] = 0.0;  // the CSV reporter needs one set of columns in every row
   state.SetItemsProcessed(state.iterations());
 }
 
@@ -103,6 +104,7 @@ void BM_MujocoChain(benchmark::State& state) {
     }
   }
   if (!std::isfinite(d->qpos[0])) state.SkipWithError("MuJoCo blew up");
+  state.counters["com_z"] = 0.0;
   state.SetItemsProcessed(state.iterations());
   mj_deleteData(d);
   mj_deleteModel(m);
@@ -186,9 +188,12 @@ class CharacterRatioReporter : public benchmark::ConsoleReporter {
 }  // namespace
 }  // namespace choreo
 
-BENCHMARK(choreo::BM_KernelChain)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond)->MinTime(1.0);
-BENCHMARK(choreo::BM_MujocoChain)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond)->MinTime(1.0);
-BENCHMARK(choreo::BM_HumanStanding)->Unit(benchmark::kMicrosecond)->MinTime(2.0);
+BENCHMARK(choreo::BM_KernelChain)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond)->MinTime(1.0)
+    ->ComputeStatistics("min", choreo::bench::MinOf);
+BENCHMARK(choreo::BM_MujocoChain)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond)->MinTime(1.0)
+    ->ComputeStatistics("min", choreo::bench::MinOf);
+BENCHMARK(choreo::BM_HumanStanding)->Unit(benchmark::kMicrosecond)->MinTime(2.0)
+    ->ComputeStatistics("min", choreo::bench::MinOf);
 
 int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);

@@ -353,10 +353,6 @@ void BM_ShowcaseBuild(benchmark::State& state) {
   SetCounters(state, kShowcaseMasses, false, 0.0, std::max(g_cold_build_ms, 0.0));
 }
 
-double MinOf(const std::vector<double>& values) {
-  return *std::min_element(values.begin(), values.end());
-}
-
 // Both sides take the same fixed number of steps from the same start, so they time the same
 // trajectory: with a free iteration count the faster side would run longer and spend a larger
 // share of its steps lying on the ground, where Project does more work. The 1,000-mass chain
@@ -370,18 +366,18 @@ void RegisterBenchmarks() {
         ->Arg(size.masses)
         ->Iterations(size.steps)
         ->Unit(benchmark::kMicrosecond)
-        ->ComputeStatistics("min", MinOf);
+        ->ComputeStatistics("min", bench::MinOf);
   }
   for (const auto& size : sizes) {
     benchmark::RegisterBenchmark("BM_HandLoopSpringChain", BM_HandLoopSpringChain)
         ->Arg(size.masses)
         ->Iterations(size.steps)
         ->Unit(benchmark::kMicrosecond)
-        ->ComputeStatistics("min", MinOf);
+        ->ComputeStatistics("min", bench::MinOf);
   }
   benchmark::RegisterBenchmark("BM_ShowcaseBuild", BM_ShowcaseBuild)
       ->Unit(benchmark::kMillisecond)
-      ->ComputeStatistics("min", MinOf);
+      ->ComputeStatistics("min", bench::MinOf);
 }
 
 // ---- the report: console output plus the kernel / hand-loop ratio ----
