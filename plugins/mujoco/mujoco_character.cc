@@ -2,6 +2,7 @@
 #include "mujoco_character.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -26,8 +27,15 @@ std::string MujocoIntegrator(const std::string& name) {
   throw std::runtime_error(std::string("MuJoCo error: ") + message);
 }
 
+// MuJoCo's default warning handler also appends to MUJOCO_LOG.TXT in the working folder; the
+// warnings go to stderr only (a bad state also stops the run, see Step)
+void PrintMujocoWarning(const char* message) { std::fprintf(stderr, "MuJoCo warning: %s\n", message); }
+
 struct InstallErrorHandler {
-  InstallErrorHandler() { mju_user_error = &ThrowMujocoError; }
+  InstallErrorHandler() {
+    mju_user_error = &ThrowMujocoError;
+    mju_user_warning = &PrintMujocoWarning;
+  }
 };
 const InstallErrorHandler kInstallErrorHandler;
 
