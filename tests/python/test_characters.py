@@ -89,6 +89,20 @@ class ConservationTest(unittest.TestCase):
         self.assertLess(dev[2 * third:].max(), 1.25 * dev[third:2 * third].max(),
                         f"energy error still growing: {dev[third:2 * third].max():.3g} then {dev[2 * third:].max():.3g}")
 
+    def test_every_kernel_integrator_drives_the_chain(self):
+        # explicit Euler gains energy, implicit Euler (the plugin's Jacobian) loses it, the rest
+        # stay close; none blows up
+        for name in ("explicit_euler", "semi_implicit_euler", "velocity_verlet", "rk4", "implicit_euler"):
+            with self.subTest(integrator=name):
+                e = energy_series(f"choreo.integrators.{name}", 1e-3, 2.0)
+                self.assertTrue(np.all(np.isfinite(e)))
+                change = (e[-1] - e[0]) / abs(e[0])
+                self.assertLess(abs(change), 0.2, f"{name}: energy changed by {change:.3g}")
+                if name == "explicit_euler":
+                    self.assertGreater(change, 0.0)
+                if name == "implicit_euler":
+                    self.assertLess(change, 0.0)
+
     def test_free_floating_momentum_conserved_in_zero_gravity(self):
         for engine in ENGINES:
             if not has_engine(engine):
