@@ -13,6 +13,7 @@ set(CHOREO_SDK_HEADERS ${CHOREO_SDK_HEADERS} PARENT_SCOPE)
 add_library(choreo_sdk SHARED src/sdk.cc
   src/builtin_characters.cc   # the human and the reference rigs
   src/bvh.cc                  # BVH read/write, Euler <-> quaternion joints, LoadCharacter
+  src/bvh_export.cc           # MotionToBvh: any character's motion as BVH
   src/character.cc            # CharacterModel validation and layout
   src/character_interface.cc  # the probes and actions every character simulator shares
   src/kinematics.cc           # double instantiations of kinematics.h

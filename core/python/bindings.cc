@@ -7,10 +7,12 @@
 #include <optional>
 #include <stdexcept>
 
+#include "choreo/core/detached.h"
 #include "choreo/core/param_validation.h"
 #include "choreo/core/plugin_registry.h"
 #include "choreo/core/scene_runtime.h"
 #include "choreo/core/world.h"
+#include "choreo/sdk/bvh.h"
 #include "choreo/sdk/version.h"
 
 namespace py = pybind11;
@@ -305,6 +307,20 @@ PYBIND11_MODULE(_choreo, m) {
       out[py::str(name)] = obj;
     }
     return out;
+  });
+
+  m.def("export_bvh", [](const std::string& path, const std::string& model,
+                         const std::vector<double>& frames, double fps, double scale) {
+    auto character = Take(choreo::core::LoadCharacterDetached(model));
+    choreo::sdk::CharacterMotion motion;
+    motion.fps = fps;
+    motion.frames = frames;
+    choreo::sdk::BvhImportOptions options;
+    options.scale = scale;
+    const auto file = Take(choreo::sdk::MotionToBvh(character, motion, options));
+    const choreo::sdk::Status ok = choreo::sdk::WriteBvh(file, path);
+    if (!ok.ok()) throw SceneError(ok.message());
+    return py::make_tuple(file.joints.size(), file.channel_count(), file.frame_count());
   });
 
   m.def("plugins", [] {

@@ -3,6 +3,7 @@
 
 #include "choreo/core/log.h"
 #include "choreo/core/param_validation.h"
+#include "choreo/sdk/bvh.h"
 #include "choreo/sdk/motion_filter.h"
 #include "choreo/sdk/renderer.h"
 #include "geometry_service.h"
@@ -35,6 +36,11 @@ class DetachedHost final : public sdk::Host {
 };
 
 }  // namespace
+
+sdk::Result<sdk::CharacterModel> LoadCharacterDetached(const std::string& model) {
+  DetachedHost host("character loader");
+  return sdk::LoadCharacter(host, model);
+}
 
 sdk::Result<std::unique_ptr<DetachedObject>> DetachedObject::Create(
     const FactoryInfo& factory, const std::map<std::string, sdk::Value>& params,

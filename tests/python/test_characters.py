@@ -191,6 +191,29 @@ class ContactTest(unittest.TestCase):
         self.assertLess(p.center_of_mass()[2], 0.15)  # lying down
 
 
+class BvhExportTest(TempDirMixin, unittest.TestCase):
+    def test_a_recorded_run_exports_to_bvh_and_loads_back(self):
+        rec, out = os.path.join(self.tmp, "drop.chrec"), os.path.join(self.tmp, "drop.bvh")
+        world = choreo.World(dt=1e-3)
+        world.add("choreo.articulated.character", name="human", model="human", position=(0, 0, 0.3))
+        world.record(rec, every=10)
+        world.run(until=0.3)
+        data = choreo.load(rec)
+        q = data["human"]["q"]
+        joints, channels, frames = choreo.export_bvh(out, "human", q, fps=100.0)
+        self.assertEqual(frames, len(q))
+        self.assertGreater(channels, 46)  # ball joints and rotated hinges write three channels
+        with open(out) as f:
+            self.assertEqual(f.readline().strip(), "HIERARCHY")
+        # the file is a character of its own, with the human's bodies
+        again = choreo.World(dt=1e-3, ground=None)
+        h = again.add("choreo.articulated.character", name="from_bvh", model=out)
+        again.step(1)
+        self.assertEqual(len(again.get(h).body_positions()), 27)
+        with self.assertRaisesRegex(choreo.SceneError, r"not a whole number of 54-coordinate frames"):
+            choreo.export_bvh(out, "human", q[:, :10], fps=100.0)
+
+
 class BadInputTest(TempDirMixin, unittest.TestCase):
     def test_builder_errors_name_body_and_value(self):
         c = choreo.Character("bad")

@@ -22,6 +22,7 @@ add_executable(choreo_unit_tests
   core/mjcf_import_test.cc
   sdk/builtin_characters_test.cc
   sdk/character_test.cc
+  sdk/bvh_export_test.cc
   sdk/bvh_test.cc
   sdk/kinematics_test.cc
   sdk/params_test.cc)

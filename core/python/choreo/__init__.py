@@ -21,7 +21,8 @@ from . import _choreo
 from ._choreo import SceneError
 from .character import Character, CharacterError
 
-__all__ = ["World", "Handle", "ObjectProxy", "SceneError", "Character", "CharacterError", "load", "plugins",
+__all__ = ["World", "Handle", "ObjectProxy", "SceneError", "Character", "CharacterError", "load", "export_bvh",
+           "plugins",
            "ABI_VERSION"]
 __version__ = _choreo.__version__
 ABI_VERSION = _choreo.ABI_VERSION
@@ -309,6 +310,23 @@ _WORLDS = []
 def load(path):
     """Reads a recording: {"time": array[T], name: {field: array[T, ...]}}."""
     return _choreo.load(_os.fspath(path))
+
+
+def export_bvh(path, model, frames, fps, scale=0.01):
+    """Writes a character's motion as a BVH file (Y-up, file units = metres / scale).
+
+    model: what a character's `model=` names (a built-in, a .bvh or MJCF file, a Character);
+    frames: coordinates per frame, T × nq (e.g. `choreo.load(rec)["human"]["q"]`); fps: frames per
+    second. Ball joints and hinges BVH cannot write as one channel become three channels (Z, X, Y)
+    with the same rotation. Returns (joints, channels, frames) as written.
+    """
+    import numpy as _np
+    if isinstance(model, Character):
+        model = _os.fspath(model)
+    data = _np.asarray(frames, dtype=float)
+    if data.ndim != 2:
+        raise SceneError(f"export_bvh: frames must be T × nq, got an array of shape {data.shape}")
+    return _choreo.export_bvh(_os.fspath(path), str(model), data.ravel().tolist(), float(fps), float(scale))
 
 
 def plugins():

@@ -7,10 +7,15 @@
 #include <string>
 
 #include "choreo/core/plugin_registry.h"
+#include "choreo/sdk/character.h"
 #include "choreo/sdk/object.h"
 #include "choreo/sdk/params.h"
 
 namespace choreo::core {
+
+/// sdk::LoadCharacter outside a world (a built-in name, a .bvh or an MJCF file), for tools such
+/// as BVH export that need a character without simulating it.
+sdk::Result<sdk::CharacterModel> LoadCharacterDetached(const std::string& model);
 
 class DetachedObject {
  public:

@@ -82,6 +82,13 @@ CHOREO_SDK_API Result<BvhFile> CharacterToBvh(const CharacterModel& model,
                                               const CharacterMotion& motion,
                                               const BvhImportOptions& options = {});
 
+/// Any character's motion as BVH: ball joints, and hinges that are not about +x, +y or +z of an
+/// unrotated frame, become three-channel joints (Z, X, Y) with the same rotation; a free root
+/// becomes the BVH root (turned for a Y-up file). Prismatic joints are refused.
+CHOREO_SDK_API Result<BvhFile> MotionToBvh(const CharacterModel& model,
+                                           const CharacterMotion& motion,
+                                           const BvhImportOptions& options = {});
+
 /// Replaces every euler3 joint by a ball joint and every free_euler by a free joint, converting
 /// the motion frame by frame: ball q = the quaternion of the Euler rotation alone (the body keeps
 /// its orientation); free q = (offset + orientation·t, orientation·R(euler)), the body keeping its
