@@ -94,11 +94,11 @@ void ArticulatedCharacter::FitToStep(double dt) {
   std::vector<int> per_body(model_.bodies.size(), 0);
   for (const sdk::ContactPoint& cp : model_.contacts) ++per_body[static_cast<size_t>(cp.body)];
   int contacts_lowered = 0;
+  const std::vector<double> masses = dyn_.EffectiveMasses(model_, q0_.data(), Eigen::Vector3d::UnitZ());
   for (size_t c = 0; c < nc; ++c) {
     const sdk::ContactPoint& cp = model_.contacts[c];
     // the body's contact points push in parallel, so each gets its share of the mass
-    const double m = dyn_.EffectiveMass(q0_.data(), cp.body, cp.position, Eigen::Vector3d::UnitZ()) /
-                     per_body[static_cast<size_t>(cp.body)];
+    const double m = masses[c] / per_body[static_cast<size_t>(cp.body)];
     const double k = std::min(contact_k_[c], 0.25 * m / (dt * dt));
     const double d = std::min(contact_c_[c], 0.5 * m / dt);
     contacts_lowered += (k < contact_k_[c] || d < contact_c_[c]) ? 1 : 0;

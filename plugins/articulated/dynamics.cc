@@ -1,6 +1,8 @@
 // ABA, CRBA and RNEA over the expanded links (see dynamics.h).
 #include "dynamics.h"
 
+#include "choreo/sdk/kinematics.h"
+
 #include <cmath>
 
 #include <Eigen/Cholesky>
@@ -491,22 +493,22 @@ std::vector<double> Dynamics::EffectiveInertias(const double* q) const {
   return out;
 }
 
-double Dynamics::EffectiveMass(const double* q, int body, const Eigen::Vector3d& local,
-                               const Eigen::Vector3d& n) const {
-  // J·H⁻¹·Jᵀ along n, with the point's Jacobian column by column from unit velocities
+std::vector<double> Dynamics::EffectiveMasses(const sdk::CharacterModel& model, const double* q,
+                                              const Eigen::Vector3d& n) const {
   Eigen::MatrixXd H;
   MassMatrix(q, H);
-  DynamicsWorkspace ws;
-  Eigen::VectorXd Jn(nv_);
-  std::vector<double> e(static_cast<size_t>(nv_), 0.0);
-  for (int i = 0; i < nv_; ++i) {
-    e.assign(static_cast<size_t>(nv_), 0.0);
-    e[static_cast<size_t>(i)] = 1.0;
-    Kinematics(q, e.data(), ws);
-    Jn[i] = n.dot(PointVelocity(ws, BodyLink(body), local));
+  const Eigen::LDLT<Eigen::MatrixXd> ldlt = H.ldlt();
+  sdk::Kinematics<double> kin;
+  sdk::ForwardKinematics(model, q, kin);
+  std::vector<double> out;
+  Eigen::Matrix<double, 3, Eigen::Dynamic> J;
+  for (const sdk::ContactPoint& c : model.contacts) {
+    sdk::PointJacobian(model, kin, c.body, c.position, J);
+    const Eigen::VectorXd Jn = J.transpose() * n;
+    const double mobility = Jn.dot(ldlt.solve(Jn));
+    out.push_back(mobility > 0.0 ? 1.0 / mobility : 0.0);
   }
-  const double mobility = Jn.dot(H.ldlt().solve(Jn));
-  return mobility > 0.0 ? 1.0 / mobility : 0.0;
+  return out;
 }
 
 Eigen::Vector3d Dynamics::PointVelocity(const DynamicsWorkspace& ws, int link,

@@ -105,9 +105,10 @@ class Dynamics {
   /// An explicit step of dt stays stable for a spring k and damper c on velocity i while
   /// k·dt² ≲ I_i and c·dt ≲ I_i; the PD controller, joint limits and contacts keep inside that.
   std::vector<double> EffectiveInertias(const double* q) const;
-  /// The mass a normal force at a contact point (`local` on `body`, world direction `n`) meets.
-  double EffectiveMass(const double* q, int body, const Eigen::Vector3d& local,
-                       const Eigen::Vector3d& n) const;
+  /// The mass a force along the world direction `n` meets at each contact point of `model` (the
+  /// model this was built from): 1/(nᵀ J H⁻¹ Jᵀ n).
+  std::vector<double> EffectiveMasses(const sdk::CharacterModel& model, const double* q,
+                                      const Eigen::Vector3d& n) const;
 
  private:
   void JointTransform(const Link& l, const double* q, Eigen::Matrix3d& R, Eigen::Vector3d& r) const;
