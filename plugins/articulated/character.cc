@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include "choreo/sdk/bvh.h"
 #include "choreo/sdk/kinematics.h"
 
 namespace choreo::articulated {
@@ -16,9 +15,8 @@ namespace {
 constexpr int kAuxPerContact = 4;
 
 sdk::CharacterModel LoadOrThrow(const sdk::Params& params, sdk::Host& host) {
-  auto model = sdk::LoadCharacter(host, params.String("model"));
-  if (!model.ok()) throw sdk::Error("parameter 'model': " + model.status().message());
-  sdk::PlaceFixedRoots(model.value(), params);
+  auto model = sdk::LoadCharacterFromParams(host, params);
+  if (!model.ok()) throw sdk::Error(model.status().message());
   const double extra = params.Real("joint_damping");
   for (sdk::Body& b : model.value().bodies) {
     if (b.parent >= 0 || (b.joint.type != sdk::JointType::kFree && b.joint.type != sdk::JointType::kFreeEuler)) {
@@ -79,15 +77,15 @@ void ArticulatedCharacter::FitToStep(double dt) {
     }
   }
   if (!(dt > 0.0)) return;
-  // at the start pose: k·dt² ≤ I/4 keeps ω·dt ≤ 1/2, c·dt ≤ I/2 keeps the damper explicit-stable
+  // fitted at the start pose (StableStiffness, StableDamping)
   int lowered = 0, damping_lowered = 0;
   const std::vector<double> inertia = dyn_.EffectiveInertias(q0_.data());
   for (size_t i = 0; i < nv; ++i) {
-    const double k = std::min(limit_k_[i], 0.25 * inertia[i] / (dt * dt));
-    const double c = std::min(limit_c_[i], 0.5 * inertia[i] / dt);
+    const double k = std::min(limit_k_[i], StableStiffness(inertia[i], dt));
+    const double c = std::min(limit_c_[i], StableDamping(inertia[i], dt));
     lowered += limited[i] && (k < limit_k_[i] || c < limit_c_[i]) ? 1 : 0;
     limit_k_[i] = k, limit_c_[i] = c;
-    const double d = std::min(damping_[i], 0.5 * inertia[i] / dt);
+    const double d = std::min(damping_[i], StableDamping(inertia[i], dt));
     damping_lowered += d < damping_[i] ? 1 : 0;
     damping_[i] = d;
   }
@@ -99,8 +97,8 @@ void ArticulatedCharacter::FitToStep(double dt) {
     const sdk::ContactPoint& cp = model_.contacts[c];
     // the body's contact points push in parallel, so each gets its share of the mass
     const double m = masses[c] / per_body[static_cast<size_t>(cp.body)];
-    const double k = std::min(contact_k_[c], 0.25 * m / (dt * dt));
-    const double d = std::min(contact_c_[c], 0.5 * m / dt);
+    const double k = std::min(contact_k_[c], StableStiffness(m, dt));
+    const double d = std::min(contact_c_[c], StableDamping(m, dt));
     contacts_lowered += (k < contact_k_[c] || d < contact_c_[c]) ? 1 : 0;
     contact_k_[c] = k, contact_c_[c] = d;
   }

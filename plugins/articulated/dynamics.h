@@ -22,6 +22,12 @@ namespace choreo::articulated {
 using Vector6 = Eigen::Matrix<double, 6, 1>;
 using Matrix6 = Eigen::Matrix<double, 6, 6>;
 
+/// The largest spring (stiffness) and damper an explicit step of dt carries on an inertia I:
+/// k·dt² ≤ I/4 keeps ω·dt ≤ 1/2, c·dt ≤ I/2 keeps the damper stable. Contacts, joint limits,
+/// joint damping and the PD controller are all fitted with these.
+inline double StableStiffness(double inertia, double dt) { return 0.25 * inertia / (dt * dt); }
+inline double StableDamping(double inertia, double dt) { return 0.5 * inertia / dt; }
+
 /// A spatial force applied to a link, in that link's coordinates.
 struct LinkForce {
   int link = 0;

@@ -60,7 +60,7 @@ void PdController::ComputeGains() {
     double kp = kp_list_.empty() ? kp_ : kp_list_[i];
     double kd = kd_list_.empty() ? kd_ : kd_list_[i];
     if (dt > 0.0 && !unactuated_[i]) {
-      const double kp_max = 0.25 * inertia[i] / (dt * dt), kd_max = 0.5 * inertia[i] / dt;
+      const double kp_max = StableStiffness(inertia[i], dt), kd_max = StableDamping(inertia[i], dt);
       if (kp > kp_max || kd > kd_max) ++clamped;
       kp = std::min(kp, kp_max);
       kd = std::min(kd, kd_max);

@@ -2,7 +2,7 @@
 // by MuJoCo 2.2, a drop-in for choreo.articulated.character.
 #include "choreo/sdk/plugin.h"
 
-#include "choreo/sdk/bvh.h"
+#include "choreo/sdk/character_interface.h"
 #include "mujoco_character.h"
 
 namespace choreo::mujoco {
@@ -10,9 +10,8 @@ namespace choreo::mujoco {
 namespace {
 
 sdk::CharacterModel LoadModel(const sdk::Params& params, sdk::Host& host) {
-  auto loaded = sdk::LoadCharacter(host, params.String("model"));
-  if (!loaded.ok()) throw sdk::Error("parameter 'model': " + loaded.status().message());
-  sdk::PlaceFixedRoots(loaded.value(), params);
+  auto loaded = sdk::LoadCharacterFromParams(host, params);
+  if (!loaded.ok()) throw sdk::Error(loaded.status().message());
   return std::move(loaded.value());
 }
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <string>
 
+#include "choreo/sdk/bvh.h"
 #include "choreo/sdk/kinematics.h"
 
 namespace choreo::sdk {
@@ -98,6 +99,13 @@ void AddCharacterInterface(const CharacterModel& model, Interface& out) {
                             std::copy(a.begin(), a.end(), s.v.begin());
                             return Status::Ok();
                           }});
+}
+
+Result<CharacterModel> LoadCharacterFromParams(Host& host, const Params& params) {
+  auto model = LoadCharacter(host, params.String("model"));
+  if (!model.ok()) return Status::Error("parameter 'model': " + model.status().message());
+  PlaceFixedRoots(model.value(), params);
+  return model;
 }
 
 void PlaceFixedRoots(CharacterModel& model, const Params& params) {

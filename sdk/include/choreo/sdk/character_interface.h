@@ -40,6 +40,13 @@ class CharacterAbility {
   virtual const CharacterModel& Model() const = 0;
 };
 
+class Host;
+
+/// The character a simulator's CHOREO_CHARACTER_PARAMS name: LoadCharacter on `model`, then
+/// PlaceFixedRoots. The error starts with "parameter 'model': ". Every engine loads through this,
+/// so characters are placed the same way whichever engine runs them.
+CHOREO_SDK_API Result<CharacterModel> LoadCharacterFromParams(Host& host, const Params& params);
+
 /// Moves the roots that are welded or hinged to the world (not free ones: InitialCharacterState
 /// places those in q) by the `position` and `yaw` of CHOREO_CHARACTER_PARAMS, so two fixed-base
 /// characters can stand side by side.
