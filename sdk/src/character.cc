@@ -261,55 +261,41 @@ double CharacterModel::TotalMass() const {
   return m;
 }
 
-std::vector<std::string> CharacterModel::CoordinateNames() const {
+namespace {
+
+// the suffix of each coordinate (or velocity) of a joint type; one-coordinate joints have none
+std::vector<std::string> Suffixes(JointType type, bool velocities) {
+  switch (type) {
+    case JointType::kFixed: return {};
+    case JointType::kRevolute:
+    case JointType::kPrismatic: return {""};
+    case JointType::kBall:
+      return velocities ? std::vector<std::string>{":wx", ":wy", ":wz"}
+                        : std::vector<std::string>{":qw", ":qx", ":qy", ":qz"};
+    case JointType::kEuler3: return {":0", ":1", ":2"};
+    case JointType::kFree:
+      return velocities ? std::vector<std::string>{":vx", ":vy", ":vz", ":wx", ":wy", ":wz"}
+                        : std::vector<std::string>{":x", ":y", ":z", ":qw", ":qx", ":qy", ":qz"};
+    case JointType::kFreeEuler:
+      return velocities ? std::vector<std::string>{":vx", ":vy", ":vz", ":0", ":1", ":2"}
+                        : std::vector<std::string>{":x", ":y", ":z", ":0", ":1", ":2"};
+  }
+  return {};
+}
+
+std::vector<std::string> Names(const std::vector<Body>& bodies, bool velocities) {
   std::vector<std::string> out;
   for (const Body& b : bodies) {
-    const std::string& n = b.joint.name;
-    switch (b.joint.type) {
-      case JointType::kFixed: break;
-      case JointType::kRevolute:
-      case JointType::kPrismatic: out.push_back(n); break;
-      case JointType::kBall:
-        for (const char* s : {":qw", ":qx", ":qy", ":qz"}) out.push_back(n + s);
-        break;
-      case JointType::kEuler3:
-        for (int k = 0; k < 3; ++k) out.push_back(n + ":" + std::to_string(k));
-        break;
-      case JointType::kFree:
-        for (const char* s : {":x", ":y", ":z", ":qw", ":qx", ":qy", ":qz"}) out.push_back(n + s);
-        break;
-      case JointType::kFreeEuler:
-        for (const char* s : {":x", ":y", ":z", ":0", ":1", ":2"}) out.push_back(n + s);
-        break;
-    }
+    for (const std::string& suffix : Suffixes(b.joint.type, velocities)) out.push_back(b.joint.name + suffix);
   }
   return out;
 }
 
-std::vector<std::string> CharacterModel::VelocityNames() const {
-  std::vector<std::string> out;
-  for (const Body& b : bodies) {
-    const std::string& n = b.joint.name;
-    switch (b.joint.type) {
-      case JointType::kFixed: break;
-      case JointType::kRevolute:
-      case JointType::kPrismatic: out.push_back(n); break;
-      case JointType::kBall:
-        for (const char* s : {":wx", ":wy", ":wz"}) out.push_back(n + s);
-        break;
-      case JointType::kEuler3:
-        for (int k = 0; k < 3; ++k) out.push_back(n + ":" + std::to_string(k));
-        break;
-      case JointType::kFree:
-        for (const char* s : {":vx", ":vy", ":vz", ":wx", ":wy", ":wz"}) out.push_back(n + s);
-        break;
-      case JointType::kFreeEuler:
-        for (const char* s : {":vx", ":vy", ":vz", ":0", ":1", ":2"}) out.push_back(n + s);
-        break;
-    }
-  }
-  return out;
-}
+}  // namespace
+
+std::vector<std::string> CharacterModel::CoordinateNames() const { return Names(bodies, false); }
+
+std::vector<std::string> CharacterModel::VelocityNames() const { return Names(bodies, true); }
 
 Eigen::VectorXd CharacterModel::NeutralQ() const {
   Eigen::VectorXd q = Eigen::VectorXd::Zero(nq);

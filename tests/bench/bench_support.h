@@ -25,6 +25,13 @@ inline double ToSeconds(double value, benchmark::TimeUnit unit) {
   return value;
 }
 
+/// A run's function name without its namespace: "choreo::BM_KernelSnake" → "BM_KernelSnake".
+inline std::string FunctionName(const benchmark::BenchmarkReporter::Run& run) {
+  const std::string& name = run.run_name.function_name;
+  const size_t colon = name.rfind(':');
+  return colon == std::string::npos ? name : name.substr(colon + 1);
+}
+
 /// The smallest of a benchmark's repetitions, registered as the "min" statistic
 /// (`->ComputeStatistics("min", bench::MinOf)`): Google Benchmark computes mean, median, stddev
 /// and cv only.

@@ -145,8 +145,7 @@ class CharacterRatioReporter : public benchmark::ConsoleReporter {
     ConsoleReporter::ReportRuns(runs);
     for (const Run& run : runs) {
       if (run.error_occurred) continue;
-      std::string name = run.run_name.function_name;
-      name = name.substr(name.rfind(':') == std::string::npos ? 0 : name.rfind(':') + 1);
+      std::string name = bench::FunctionName(run);
       if (!run.run_name.args.empty()) name += "/" + run.run_name.args;
       timings_[name].Take(run, bench::ToSeconds(run.GetAdjustedCPUTime(), run.time_unit));
     }

@@ -391,9 +391,7 @@ class SnakeRatioReporter : public benchmark::ConsoleReporter {
     ConsoleReporter::ReportRuns(runs);
     for (const Run& run : runs) {
       if (run.error_occurred) continue;
-      // the registered name carries the namespace: "choreo::BM_KernelSnake"
-      std::string name = run.run_name.function_name;
-      name = name.substr(name.rfind(':') == std::string::npos ? 0 : name.rfind(':') + 1);
+      const std::string name = bench::FunctionName(run);
       if (name != "BM_KernelSnake" && name != "BM_HandLoopSnake") continue;
       timings_[name].Take(run, bench::ToSeconds(run.GetAdjustedCPUTime(), run.time_unit));
     }
