@@ -3,7 +3,8 @@
 #   tools/setup.sh demo   install what is missing, build, run the showcase scene into out/
 #                         (recording, summary, video and still)
 #   tools/setup.sh test   install what is missing, build, run every test (unit, conformance,
-#                         golden, and the conformance kit's leak check under AddressSanitizer)
+#                         golden, the conformance kit's leak check under AddressSanitizer, and
+#                         the kernel's tests under ThreadSanitizer)
 # Works on a fresh Debian 12 machine as root. Idempotent; the build is incremental (ccache).
 set -euo pipefail
 
@@ -44,6 +45,14 @@ case "$mode" in
       build asan --target choreo_app choreo_plugins faulty
       echo "== conformance under AddressSanitizer + LeakSanitizer"
       ctest --test-dir build/asan -L conformance --output-on-failure -j"$jobs"
+    fi
+    if [ "${CHOREO_SKIP_TSAN:-0}" != "1" ]; then
+      # the kernel's own tests (world, controller waves, guards, loader, recorder): their plugins
+      # come with the target
+      build tsan --target choreo_kernel_tests
+      echo "== kernel tests under ThreadSanitizer"
+      TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1" \
+        ctest --test-dir build/tsan -L kernel --output-on-failure -j"$jobs"
     fi
     ;;
   *)

@@ -112,9 +112,11 @@ class Push final : public choreo::sdk::Controller {
     force_ = std::get<glm::dvec3>(value);
     return choreo::sdk::Status::Ok();
   }
-  void Compute(const choreo::sdk::StepContext& ctx, choreo::sdk::StateView) override {
-    std::span<double> commands = ctx.world->CommandsOf(binding_.object);
-    for (int i = 0; i < binding_.size; ++i) commands[binding_.offset + i] += force_[i % 3];
+  // `commands` holds exactly the slots bound in Prepare; the binding picks ours
+  void Compute(const choreo::sdk::StepContext&, choreo::sdk::StateView,
+               choreo::sdk::CommandView commands) override {
+    std::span<double> force = commands[binding_];
+    for (size_t i = 0; i < force.size(); ++i) force[i] += force_[i % 3];
   }
 
  private:

@@ -222,6 +222,7 @@ PYBIND11_MODULE(_choreo, m) {
       .def("step_count", [](PyWorld& self) { return self.w().step_count(); })
       .def("dt", [](PyWorld& self) { return self.w().settings().dt; })
       .def("find", [](PyWorld& self, const std::string& name) { return Take(self.w().Find(name)); })
+      .def("generation", [](PyWorld& self) { return self.w().generation(); })
       .def("resolve",
            [](PyWorld& self, uint32_t index, uint32_t gen) {
              return Take(self.w().Resolve({index, gen}));

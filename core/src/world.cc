@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -68,17 +69,42 @@ struct Owned {
   }
 };
 
-// runs a call into a plugin object; an exception becomes an error naming the object and the call
-template <class F>
-sdk::Status Guarded(const std::string& who, const char* call, F&& fn) {
-  try {
-    return fn();
-  } catch (const std::exception& e) {
-    return sdk::Status::Error(who + ": " + call + " threw: " + e.what());
-  } catch (...) {
-    return sdk::Status::Error(who + ": " + call + " threw an unknown exception");
+// every world gets its own generation, so a handle from another world is refused as stale
+std::atomic<uint32_t> g_world_generation{0};
+
+// a message part given as text or, on hot paths, as a function that makes it only when needed
+template <class T>
+std::string Text(const T& part) {
+  if constexpr (std::is_invocable_v<const T&>) {
+    return part();
+  } else {
+    return std::string(part);
   }
 }
+
+// The one guard around every call into a plugin object, on the stepping thread and on workers:
+// any exception, std or not, becomes an error naming the object (`who`), the call and (when
+// `step` ≥ 0) the step. `fn` returns a Status or nothing. Nothing is allocated unless it throws.
+template <class Who, class Call, class F>
+sdk::Status Guarded(const Who& who, const Call& call, F&& fn, int64_t step = -1) noexcept {
+  auto at = [step] { return step >= 0 ? " at step " + std::to_string(step) : std::string(); };
+  try {
+    if constexpr (std::is_void_v<decltype(fn())>) {
+      fn();
+      return sdk::Status::Ok();
+    } else {
+      return fn();
+    }
+  } catch (const std::exception& e) {
+    return sdk::Status::Error(Text(who) + ": " + Text(call) + " threw" + at() + ": " + e.what());
+  } catch (...) {
+    return sdk::Status::Error(Text(who) + ": " + Text(call) + " threw" + at() +
+                              " an exception not derived from std::exception");
+  }
+}
+
+// which phase of a step runs: decides which StateOf reads are allowed (WorldAccess rules)
+enum class Phase { kBetweenSteps, kControllers, kSimulators };
 
 }  // namespace
 
@@ -110,6 +136,18 @@ class ObjectHost final : public sdk::Host {
   OwnedGeometry geometry_;
 };
 
+// The WorldAccess one object sees during a step: it checks each read against the threading rules
+// (sdk/object.h WorldAccess), so a race shows up as an error instead of a silent difference.
+class ObjectAccess final : public sdk::WorldAccess {
+ public:
+  ObjectAccess(World::Impl* world, uint32_t self) : world_(world), self_(self) {}
+  sdk::ConstStateView StateOf(uint32_t index) const override;
+
+ private:
+  World::Impl* world_;
+  uint32_t self_;
+};
+
 struct Entry {
   // as added
   std::string type_id;
@@ -132,9 +170,13 @@ struct Entry {
   std::vector<std::string> slot_writers;
   sdk::Interface iface;
   std::vector<uint32_t> bound_simulators;  // simulators whose slots this object bound (controllers)
+  std::vector<sdk::BoundCommand> bound;    // those slots, in bind order (its CommandView)
+  std::vector<uint32_t> declared_reads;    // objects whose index it asked for (IndexOf)
+  std::unique_ptr<ObjectAccess> access;
 
   ChoreoKind kind() const { return info->factory->kind; }
   sdk::Simulator* simulator() const { return static_cast<sdk::Simulator*>(owned.object); }
+  sdk::CommandView commands() const { return sdk::CommandView(bound); }
   std::string Describe() const {
     std::string s = "'" + name + "' (" + type_id;
     if (info) s += ", plugin " + info->plugin_version;
@@ -142,8 +184,9 @@ struct Entry {
   }
 };
 
-struct World::Impl : public sdk::PrepareContext, public sdk::WorldAccess {
+struct World::Impl : public sdk::PrepareContext {
   WorldSettings settings;
+  uint32_t generation = ++g_world_generation;
   PluginRegistry* registry = nullptr;
   std::vector<Entry> entries;
   bool prepared = false;
@@ -157,7 +200,10 @@ struct World::Impl : public sdk::PrepareContext, public sdk::WorldAccess {
   std::vector<double> record_buffer;
   std::vector<std::string> warnings;
   std::vector<uint32_t> simulators, controllers, environments;
-  bool controllers_independent = false;  // no two controllers write the same simulator's slots
+  // controllers in waves: a wave's controllers share no target and read no other's state, so they
+  // run in parallel; waves run in order (docs/architecture.md "Threads")
+  std::vector<std::vector<uint32_t>> controller_waves;
+  Phase phase = Phase::kBetweenSteps;  // written by the stepping thread only, between phases
   World::FrameFn frame_fn;
   double frame_interval = 0.0;
   double next_frame_time = 0.0;
@@ -182,19 +228,22 @@ struct World::Impl : public sdk::PrepareContext, public sdk::WorldAccess {
     return std::span<double>(cmd.data() + e.cmd_off, e.ncmd);
   }
 
-  // ---- sdk::WorldAccess ----
-  sdk::ConstStateView StateOf(uint32_t index) const override {
+  sdk::ConstStateView StateOf(uint32_t index) const {
     CHOREO_ASSERT(index < entries.size(), "StateOf: index out of range");
     return ConstView(entries[index]);
   }
-  std::span<double> CommandsOf(uint32_t index) const override {
+  std::span<const double> CommandsOf(uint32_t index) const {
     CHOREO_ASSERT(index < entries.size(), "CommandsOf: index out of range");
     const Entry& e = entries[index];
-    return std::span<double>(const_cast<double*>(cmd.data()) + e.cmd_off, e.ncmd);
+    return std::span<const double>(cmd.data() + e.cmd_off, e.ncmd);
   }
 
   // ---- sdk::PrepareContext ----
-  sdk::Result<uint32_t> IndexOf(const sdk::ObjectRef& ref) override { return ResolveRef(ref); }
+  sdk::Result<uint32_t> IndexOf(const sdk::ObjectRef& ref) override {
+    auto i = ResolveRef(ref);
+    if (i.ok()) entries[preparing].declared_reads.push_back(i.value());
+    return i;
+  }
   sdk::Result<sdk::Simulator*> SimulatorOf(const sdk::ObjectRef& ref) override {
     auto i = ResolveRef(ref);
     if (!i.ok()) return i.status();
@@ -207,6 +256,10 @@ struct World::Impl : public sdk::PrepareContext, public sdk::WorldAccess {
   }
   sdk::Result<sdk::CommandBinding> BindCommand(const sdk::ObjectRef& target,
                                                std::string_view slot) override {
+    if (entries[preparing].kind() != CHOREO_KIND_CONTROLLER) {
+      return sdk::Status::Error(std::string("BindCommand: only controllers bind command slots; ") +
+                                "this object is " + Article(KindName(entries[preparing].kind())));
+    }
     auto sim = SimulatorOf(target);
     if (!sim.ok()) return sim.status();
     uint32_t index = ResolveRef(target).value();
@@ -222,8 +275,13 @@ struct World::Impl : public sdk::PrepareContext, public sdk::WorldAccess {
                                   "' and is not additive; give each controller its own target");
       }
       e.slot_writers[s] = writer;
-      entries[preparing].bound_simulators.push_back(index);
-      return sdk::CommandBinding{index, static_cast<int32_t>(e.slot_offsets[s]), e.slots[s].size};
+      Entry& binder = entries[preparing];
+      binder.bound_simulators.push_back(index);
+      // the command array is laid out before Prepare and never moves afterwards
+      binder.bound.push_back({std::span<double>(cmd.data() + e.cmd_off + e.slot_offsets[s],
+                                                static_cast<size_t>(e.slots[s].size)),
+                              e.slots[s].name, e.name});
+      return sdk::CommandBinding{static_cast<uint32_t>(binder.bound.size() - 1), e.slots[s].size};
     }
     return sdk::Status::Error("simulator " + e.Describe() + " has no command slot '" +
                               std::string(slot) + "'; its slots: " +
@@ -235,9 +293,11 @@ struct World::Impl : public sdk::PrepareContext, public sdk::WorldAccess {
       if (ref.index < entries.size() && entries[ref.index].generation == ref.generation) {
         return ref.index;
       }
-      return sdk::Status::Error("stale object handle " + std::to_string(ref.index) + "/" +
-                                std::to_string(ref.generation) +
-                                (ref.name.empty() ? "" : " ('" + ref.name + "')"));
+      return sdk::Status::Error(
+          "stale object handle " + std::to_string(ref.index) + "/" +
+          std::to_string(ref.generation) + (ref.name.empty() ? "" : " ('" + ref.name + "')") +
+          ": it belongs to another world (this world's handles have generation " +
+          std::to_string(generation) + "); look the object up in this world by name");
     }
     for (uint32_t i = 0; i < entries.size(); ++i) {
       if (entries[i].name == ref.name) return i;
@@ -277,6 +337,12 @@ struct World::Impl : public sdk::PrepareContext, public sdk::WorldAccess {
     return error;
   }
   void MaybeFrame(World& self);
+  void PlanControllerWaves();
+  // the read rules of WorldAccess: false (and the reader's step error set) for a broken one
+  bool CheckRead(uint32_t reader, uint32_t index);
+  // what a read against the rules sees: zeros of the right sizes, never the live state that
+  // another thread may be writing (sized at Prepare)
+  std::vector<double> zeros;
   sdk::Status CheckFinite(const Entry& e);
   sdk::Status SampleRecording();
   void CollectRecordedFields(std::vector<RecordedField>& out);
@@ -303,6 +369,72 @@ sdk::Object* ObjectHost::Lookup(const sdk::ObjectRef& ref) {
   return i.ok() ? world_->entries[i.value()].owned.object : nullptr;
 }
 glm::dvec3 ObjectHost::Gravity() const { return world_->settings.gravity; }
+
+// ---- ObjectAccess ----
+
+sdk::ConstStateView ObjectAccess::StateOf(uint32_t index) const {
+  if (world_->CheckRead(self_, index)) return world_->StateOf(index);
+  const sdk::StateLayout& l = world_->entries[index].layout;
+  const double* z = world_->zeros.data();
+  return {std::span<const double>(z, l.nq), std::span<const double>(z, l.nv),
+          std::span<const double>(z, l.naux)};
+}
+
+bool World::Impl::CheckRead(uint32_t reader, uint32_t index) {
+  CHOREO_ASSERT(index < entries.size(), "StateOf: index out of range");
+  if (index == reader || phase == Phase::kBetweenSteps) return true;
+  const Entry& r = entries[reader];
+  const Entry& t = entries[index];
+  const ChoreoKind kind = t.kind();
+  std::string rule;
+  if (phase == Phase::kControllers && kind == CHOREO_KIND_CONTROLLER &&
+      std::find(r.declared_reads.begin(), r.declared_reads.end(), index) ==
+          r.declared_reads.end()) {
+    rule = "controllers may read another controller's state only after declaring it with "
+           "PrepareContext::IndexOf in Prepare, which orders the two";
+  } else if (phase == Phase::kSimulators && kind == CHOREO_KIND_SIMULATOR) {
+    rule = "simulators advance in parallel, so one may not read another's state during a step";
+  }
+  if (rule.empty()) return true;
+  if (!step_errors[reader].empty()) return false;
+  // only the reader's own thread writes its slot
+  step_errors[reader] = std::string(KindName(r.kind())) + " " + r.Describe() +
+                        " read the state of " + KindName(kind) + " " + t.Describe() +
+                        " at step " + std::to_string(step) + ": " + rule +
+                        " (docs/architecture.md, Threads); the run stopped";
+  return false;
+}
+
+void World::Impl::PlanControllerWaves() {
+  // a controller conflicts with an earlier one when they bind slots of the same simulator or
+  // either declared a read of the other; it goes one wave after the last it conflicts with, so
+  // the waves give the result of running every controller in scene order
+  controller_waves.clear();
+  std::vector<size_t> wave_of(entries.size(), 0);
+  auto conflict = [&](const Entry& a, uint32_t ai, const Entry& b, uint32_t bi) {
+    for (uint32_t s : a.bound_simulators) {
+      if (std::find(b.bound_simulators.begin(), b.bound_simulators.end(), s) !=
+          b.bound_simulators.end()) {
+        return true;
+      }
+    }
+    auto reads = [](const Entry& x, uint32_t i) {
+      return std::find(x.declared_reads.begin(), x.declared_reads.end(), i) != x.declared_reads.end();
+    };
+    return reads(a, bi) || reads(b, ai);
+  };
+  for (size_t k = 0; k < controllers.size(); ++k) {
+    const uint32_t c = controllers[k];
+    size_t wave = 0;
+    for (size_t j = 0; j < k; ++j) {
+      const uint32_t p = controllers[j];
+      if (conflict(entries[c], c, entries[p], p)) wave = std::max(wave, wave_of[p] + 1);
+    }
+    wave_of[c] = wave;
+    if (controller_waves.size() <= wave) controller_waves.resize(wave + 1);
+    controller_waves[wave].push_back(c);
+  }
+}
 double ObjectHost::TimeStep() const { return world_->settings.dt; }
 
 // ---- validation and creation ----
@@ -404,7 +536,10 @@ sdk::Status World::Impl::CreateObjects() {
     ChoreoCreateArgs args{sizeof(ChoreoCreateArgs), &e.params, static_cast<sdk::Host*>(e.host.get()),
                           e.name.c_str()};
     ChoreoStatus status{};
-    void* made = e.info->factory->create(&args, &status);
+    void* made = nullptr;
+    sdk::Status called = Guarded("object " + e.Describe(), "create",
+                                 [&] { made = e.info->factory->create(&args, &status); });
+    if (!called.ok()) return sdk::Status::Error(e.where.Prefix() + called.message());
     if (!made || status.code != 0) {
       if (made) e.info->factory->destroy(made);
       return sdk::Status::Error(e.where.Prefix() + "object " + e.Describe() +
@@ -419,7 +554,10 @@ sdk::Status World::Impl::CreateObjects() {
       sdk::Params ip = ValidateParams(integ->factory->params, integ->factory->param_count, raw, unused);
       ChoreoCreateArgs iargs{sizeof(ChoreoCreateArgs), &ip, static_cast<sdk::Host*>(e.host.get()),
                              e.name.c_str()};
-      void* im = integ->factory->create(&iargs, &status);
+      void* im = nullptr;
+      called = Guarded("integrator '" + id + "' for " + e.Describe(), "create",
+                       [&] { im = integ->factory->create(&iargs, &status); });
+      if (!called.ok()) return sdk::Status::Error(e.where.Prefix() + called.message());
       if (!im || status.code != 0) {
         return sdk::Status::Error(e.where.Prefix() + "integrator '" + id + "' for " +
                                   e.Describe() + ": create failed: " + status.message);
@@ -532,6 +670,7 @@ sdk::Result<ObjectHandle> World::Add(const std::string& type_id, const std::stri
   e.where = std::move(where);
   e.integrator_id = integrator;
   e.integrator_raw = std::move(integrator_params);
+  e.generation = impl_->generation;
   if (name.empty()) {
     // "choreo.particles.spring_chain" → "spring_chain", then "spring_chain_2", ...
     std::string base = type_id.substr(type_id.rfind('.') + 1);
@@ -547,7 +686,7 @@ sdk::Result<ObjectHandle> World::Add(const std::string& type_id, const std::stri
     e.name = name;
   }
   impl_->entries.push_back(std::move(e));
-  return ObjectHandle{static_cast<uint32_t>(impl_->entries.size() - 1), 0};
+  return ObjectHandle{static_cast<uint32_t>(impl_->entries.size() - 1), impl_->generation};
 }
 
 sdk::Status World::UseIntegrator(const std::string& type_id,
@@ -586,12 +725,13 @@ sdk::Status World::Prepare() {
     for (uint32_t i = 0; i < w.entries.size() && ok.ok(); ++i) {
       Entry& e = w.entries[i];
       w.preparing = i;
-      try {
-        sdk::Status s = e.owned.object->Prepare(w);
-        if (!s.ok()) ok = sdk::Status::Error(e.where.Prefix() + "object " + e.Describe() + ": " + s.message());
-      } catch (const std::exception& ex) {
-        ok = sdk::Status::Error(e.where.Prefix() + "object " + e.Describe() +
-                                ": Prepare threw: " + ex.what());
+      sdk::Status s = sdk::Status::Ok();
+      sdk::Status called =
+          Guarded("object " + e.Describe(), "Prepare", [&] { s = e.owned.object->Prepare(w); });
+      if (!called.ok()) {
+        ok = sdk::Status::Error(e.where.Prefix() + called.message());
+      } else if (!s.ok()) {
+        ok = sdk::Status::Error(e.where.Prefix() + "object " + e.Describe() + ": " + s.message());
       }
     }
   }
@@ -664,12 +804,14 @@ sdk::Status World::Prepare() {
     return ok;
   }
   w.step_errors.assign(w.entries.size(), "");
-  std::set<uint32_t> written;
-  w.controllers_independent = true;
-  for (uint32_t i : w.controllers) {
-    std::set<uint32_t> mine(w.entries[i].bound_simulators.begin(), w.entries[i].bound_simulators.end());
-    for (uint32_t sim : mine) w.controllers_independent &= written.insert(sim).second;
+  size_t largest = 0;
+  for (uint32_t i = 0; i < w.entries.size(); ++i) {
+    w.entries[i].access = std::make_unique<ObjectAccess>(&w, i);
+    const sdk::StateLayout& l = w.entries[i].layout;
+    largest = std::max<size_t>(largest, std::max({l.nq, l.nv, l.naux}));
   }
+  w.zeros.assign(largest, 0.0);
+  w.PlanControllerWaves();
   w.prepared = true;
   return sdk::Status::Ok();
 }
@@ -726,18 +868,17 @@ sdk::Status World::Impl::StepOnce() {
   base.dt = settings.dt;
   base.step = step;
   base.gravity = settings.gravity;
-  base.world = this;
-  // 1. environments apply pending edits
+  // 1. environments apply pending edits, in scene order, on this thread
+  phase = Phase::kBetweenSteps;
   for (uint32_t i : environments) {
     Entry& e = entries[i];
     sdk::StepContext ctx = base;
     ctx.host = e.host.get();
-    try {
+    ctx.world = e.access.get();
+    sdk::Status ok = Guarded([&] { return "environment " + e.Describe(); }, "ApplyEdits", [&] {
       static_cast<sdk::Environment*>(e.owned.object)->ApplyEdits(ctx, View(e));
-    } catch (const std::exception& ex) {
-      return sdk::Status::Error("environment " + e.Describe() + ": ApplyEdits threw at step " +
-                                std::to_string(step) + ": " + ex.what());
-    }
+    }, step);
+    if (!ok.ok()) return ok;
   }
   // 2. controllers compute commands; additive slots with a writer start from zero each step (an
   // unbound one keeps its initial value, so it need not be rewritten)
@@ -749,70 +890,78 @@ sdk::Status World::Impl::StepOnce() {
       }
     }
   }
-  // controllers that write disjoint simulators run in parallel: each reads the state (not written
-  // in this phase) and writes only its own bound slots, so the result does not depend on order
-  auto compute = [&](size_t k) {
-    Entry& e = entries[controllers[k]];
-    sdk::StepContext ctx = base;
-    ctx.host = e.host.get();
-    try {
-      static_cast<sdk::Controller*>(e.owned.object)->Compute(ctx, View(e));
-    } catch (const std::exception& ex) {
-      step_errors[controllers[k]] = "controller " + e.Describe() + ": Compute threw at step " +
-                                    std::to_string(step) + ": " + ex.what();
-    }
-  };
-  if (controllers_independent) {
-    pool->ParallelFor(controllers.size(), compute);
-  } else {
-    for (size_t k = 0; k < controllers.size(); ++k) compute(k);
+  // wave by wave; inside a wave no two controllers share a target or read each other, so they
+  // run in parallel and the result is that of scene order
+  phase = Phase::kControllers;
+  for (const std::vector<uint32_t>& wave : controller_waves) {
+    pool->ParallelFor(wave.size(), [&](size_t k) {
+      Entry& e = entries[wave[k]];
+      sdk::StepContext ctx = base;
+      ctx.host = e.host.get();
+      ctx.world = e.access.get();
+      sdk::Status ok = Guarded([&] { return "controller " + e.Describe(); }, "Compute", [&] {
+        static_cast<sdk::Controller*>(e.owned.object)->Compute(ctx, View(e), e.commands());
+      }, step);
+      if (!ok.ok()) step_errors[wave[k]] = ok.message();
+    });
   }
+  phase = Phase::kBetweenSteps;
   for (uint32_t i : controllers) {
     if (!step_errors[i].empty()) return TakeStepError(i);
   }
   // 3. simulators advance, independently, then project
+  phase = Phase::kSimulators;
   pool->ParallelFor(simulators.size(), [&](size_t k) {
     Entry& e = entries[simulators[k]];
     sdk::StepContext ctx = base;
     ctx.host = e.host.get();
+    ctx.world = e.access.get();
     sdk::Simulator* sim = e.simulator();
-    try {
+    std::string integrator_error;
+    sdk::Status ok = Guarded([&] { return "simulator " + e.Describe(); }, "its step", [&] {
       sdk::StateView state = View(e);
       std::span<const double> commands = Commands(e);
       if (sim->SelfIntegrating()) {
         sim->Step(ctx, state, commands);
-      } else {
-        // the state before the step, for Project, copied only for simulators that read it
-        thread_local std::vector<double> before;
-        const bool keep_before = sim->NeedsStateBeforeStep();
-        if (keep_before) {
-          before.assign(state.q.begin(), state.q.end());
-          before.insert(before.end(), state.v.begin(), state.v.end());
-        }
-        sdk::Status ok = static_cast<sdk::Integrator*>(e.integrator.object)
-                             ->Advance(ctx, *sim, state, commands, settings.dt);
-        if (!ok.ok()) {
-          step_errors[simulators[k]] = "simulator " + e.Describe() + ": integrator: " + ok.message();
-          return;
-        }
-        sdk::ConstStateView prior;
-        if (keep_before) {
-          prior = sdk::ConstStateView(std::span<const double>(before.data(), state.q.size()),
-                                      std::span<const double>(before.data() + state.q.size(), state.v.size()),
-                                      state.aux);
-        }
-        sim->Project(ctx, prior, state);
+        return;
       }
-    } catch (const std::exception& ex) {
-      step_errors[simulators[k]] = "simulator " + e.Describe() + " threw at step " +
-                                   std::to_string(step) + ": " + ex.what();
+      // the state before the step, for Project, copied only for simulators that read it
+      thread_local std::vector<double> before;
+      const bool keep_before = sim->NeedsStateBeforeStep();
+      if (keep_before) {
+        before.assign(state.q.begin(), state.q.end());
+        before.insert(before.end(), state.v.begin(), state.v.end());
+      }
+      sdk::Status advanced = static_cast<sdk::Integrator*>(e.integrator.object)
+                                 ->Advance(ctx, *sim, state, commands, settings.dt);
+      if (!advanced.ok()) {
+        integrator_error = advanced.message();
+        return;
+      }
+      sdk::ConstStateView prior;
+      if (keep_before) {
+        prior = sdk::ConstStateView(std::span<const double>(before.data(), state.q.size()),
+                                    std::span<const double>(before.data() + state.q.size(), state.v.size()),
+                                    state.aux);
+      }
+      sim->Project(ctx, prior, state);
+    }, step);
+    if (!ok.ok()) {
+      step_errors[simulators[k]] = ok.message();
       return;
     }
+    if (!integrator_error.empty()) {
+      step_errors[simulators[k]] = "simulator " + e.Describe() + ": integrator: " + integrator_error;
+      return;
+    }
+    // a read of another simulator recorded by CheckRead
+    if (!step_errors[simulators[k]].empty()) return;
     // 4. the guard, on the same thread while the state is in cache: a non-finite or exploding
     // value stops the run
     sdk::Status finite = CheckFinite(e);
     if (!finite.ok()) step_errors[simulators[k]] = finite.message();
   });
+  phase = Phase::kBetweenSteps;
   // the first simulator in scene order with a problem is the one reported, whatever the threads
   for (uint32_t i : simulators) {
     if (!step_errors[i].empty()) return TakeStepError(i);
@@ -842,7 +991,10 @@ sdk::Status World::Impl::SampleRecording() {
   for (Entry& e : entries) {
     for (const sdk::Probe& p : e.iface.probes) {
       if (!p.recorded) continue;
-      p.read(ConstView(e), value);
+      sdk::Status ok = Guarded([&] { return "object " + e.Describe(); },
+                               [&] { return "probe '" + p.name + "'"; },
+                               [&] { p.read(ConstView(e), value); }, step);
+      if (!ok.ok()) return ok;
       record_buffer.insert(record_buffer.end(), value.data.begin(), value.data.end());
     }
   }
@@ -853,12 +1005,7 @@ void World::Impl::MaybeFrame(World& self) {
   if (!frame_fn || time + 0.5 * settings.dt < next_frame_time) return;
   next_frame_time += frame_interval;
   // frames are a view of the world: a failing one is dropped, the simulation goes on
-  sdk::Status ok = sdk::Status::Ok();
-  try {
-    ok = frame_fn(self);
-  } catch (const std::exception& e) {
-    ok = sdk::Status::Error(std::string("frame callback threw: ") + e.what());
-  }
+  sdk::Status ok = Guarded("the frame callback", "a frame", [&] { return frame_fn(self); }, step);
   if (!ok.ok()) {
     frame_error = ok;
     frame_fn = nullptr;
@@ -962,6 +1109,8 @@ sdk::Result<uint32_t> World::Resolve(ObjectHandle handle) const {
 ObjectHandle World::HandleOf(uint32_t index) const {
   return {index, impl_->entries.at(index).generation};
 }
+
+uint32_t World::generation() const { return impl_->generation; }
 
 sdk::Object* World::ObjectAt(uint32_t index) const {
   return index < impl_->entries.size() ? impl_->entries[index].owned.object : nullptr;

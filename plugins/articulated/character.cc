@@ -411,7 +411,7 @@ void ArticulatedCharacter::Draw(sdk::ConstStateView state, sdk::DrawList& out) c
   sdk::DrawCharacter(model_, state.q.data(), {0.85, 0.55, 0.35, 1.0}, out);
 }
 
-void* ArticulatedCharacter::FindAbility(std::string_view id) {
+sdk::Ability* ArticulatedCharacter::FindAbility(std::string_view id) {
   if (id == sdk::CharacterAbility::kAbilityId) return static_cast<sdk::CharacterAbility*>(this);
   return nullptr;
 }

@@ -61,7 +61,7 @@ class ArticulatedCharacter final : public sdk::Simulator, public sdk::CharacterA
   void AddPlane(const glm::dvec3& point, const glm::dvec3& normal, double friction);
 
  protected:
-  void* FindAbility(std::string_view id) override;
+  sdk::Ability* FindAbility(std::string_view id) override;
 
  private:
   struct Plane {

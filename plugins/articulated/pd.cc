@@ -98,7 +98,8 @@ sdk::Status PdController::Prepare(sdk::PrepareContext& scene) {
   return sdk::Status::Ok();
 }
 
-void PdController::Compute(const sdk::StepContext& ctx, sdk::StateView state) {
+void PdController::Compute(const sdk::StepContext& ctx, sdk::StateView state,
+                           sdk::CommandView commands) {
   const sdk::ConstStateView body = ctx.world->StateOf(target_index_);
   const size_t nq = static_cast<size_t>(model_->nq);
   if (state.aux[nq] == 0.0) {
@@ -106,7 +107,7 @@ void PdController::Compute(const sdk::StepContext& ctx, sdk::StateView state) {
     std::copy(body.q.begin(), body.q.end(), state.aux.begin());
     state.aux[nq] = 1.0;
   }
-  std::span<double> tau = ctx.world->CommandsOf(binding_.object).subspan(binding_.offset, binding_.size);
+  std::span<double> tau = commands[binding_];
   model_->Difference(body.q.data(), state.aux.data(), 1.0, error_.data());
   for (size_t i = 0; i < error_.size(); ++i) {
     tau[i] += kp_eff_[i] * error_[i] - kd_eff_[i] * body.v[i];

@@ -17,7 +17,8 @@ class PdController final : public sdk::Controller {
   sdk::StateLayout Layout() const override;
   void InitState(sdk::StateView state) const override;
   sdk::Status Prepare(sdk::PrepareContext& scene) override;
-  void Compute(const sdk::StepContext& ctx, sdk::StateView state) override;
+  void Compute(const sdk::StepContext& ctx, sdk::StateView state,
+               sdk::CommandView commands) override;
   void DescribeInterface(sdk::Interface& out) override;
   sdk::Status SetLiveParam(std::string_view name, const sdk::Value& value) override;
 

@@ -109,7 +109,7 @@ CharacterSettings MujocoCharacter::FromParams(const sdk::CharacterModel& model,
   return s;
 }
 
-void* MujocoCharacter::FindAbility(std::string_view id) {
+sdk::Ability* MujocoCharacter::FindAbility(std::string_view id) {
   if (id == sdk::CharacterAbility::kAbilityId) return static_cast<sdk::CharacterAbility*>(this);
   return nullptr;
 }

@@ -80,7 +80,7 @@ class MujocoCharacter : public sdk::Simulator, public sdk::CharacterAbility {
   mjData* data() const { return data_.get(); }
 
  protected:
-  void* FindAbility(std::string_view id) override;
+  sdk::Ability* FindAbility(std::string_view id) override;
 
  private:
   // copies the world state and commands into mjData

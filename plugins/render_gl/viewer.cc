@@ -698,7 +698,7 @@ Viewer::~Viewer() {
   offscreen_.reset();
 }
 
-void* Viewer::FindAbility(std::string_view id) {
+sdk::Ability* Viewer::FindAbility(std::string_view id) {
   if (id == sdk::InteractiveViewer::kAbilityId) return static_cast<sdk::InteractiveViewer*>(this);
   return sdk::Renderer::FindAbility(id);
 }

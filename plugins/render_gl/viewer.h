@@ -47,7 +47,7 @@ class Viewer final : public sdk::Renderer, public sdk::InteractiveViewer {
   std::string offscreen_description() const;
 
  protected:
-  void* FindAbility(std::string_view id) override;
+  sdk::Ability* FindAbility(std::string_view id) override;
 
  private:
   ViewerSettings s_;

@@ -142,12 +142,11 @@ void MuscleWave::RestLengths(const SpringMesh& mesh, double t, std::span<const d
   }
 }
 
-void MuscleWave::Compute(const sdk::StepContext& ctx, sdk::StateView state) {
+void MuscleWave::Compute(const sdk::StepContext& ctx, sdk::StateView state,
+                         sdk::CommandView commands) {
   (void)state;
   const sdk::ConstStateView body = ctx.world->StateOf(target_index_);
-  std::span<double> commands =
-      ctx.world->CommandsOf(binding_.object).subspan(binding_.offset, binding_.size);
-  RestLengths(*mesh_, ctx.time, body.q, commands);
+  RestLengths(*mesh_, ctx.time, body.q, commands[binding_]);
 }
 
 sdk::Status MuscleWave::SetLiveParam(std::string_view name, const sdk::Value& value) {

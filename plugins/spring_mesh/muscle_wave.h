@@ -45,7 +45,8 @@ class MuscleWave final : public sdk::Controller {
   explicit MuscleWave(const MuscleWaveSettings& settings) : s_(settings) {}
 
   sdk::Status Prepare(sdk::PrepareContext& scene) override;
-  void Compute(const sdk::StepContext& ctx, sdk::StateView state) override;
+  void Compute(const sdk::StepContext& ctx, sdk::StateView state,
+               sdk::CommandView commands) override;
   sdk::Status SetLiveParam(std::string_view name, const sdk::Value& value) override;
   void DescribeInterface(sdk::Interface& out) override;
 

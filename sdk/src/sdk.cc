@@ -1,10 +1,13 @@
 // Out-of-line parts of the SDK: the assert handler, parameter accessors, version strings.
+#include <cxxabi.h>
+
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <sstream>
 
 #include "choreo/sdk/assert.h"
+#include "choreo/sdk/character_interface.h"
 #include "choreo/sdk/controller.h"
 #include "choreo/sdk/environment.h"
 #include "choreo/sdk/integrator.h"
@@ -148,6 +151,24 @@ const ObjectRef& Params::Object(std::string_view name) const {
   return GetAs<ObjectRef>(*this, name, "object");
 }
 
+namespace {
+std::string Demangled(const char* name) {
+  int status = 0;
+  char* readable = abi::__cxa_demangle(name, nullptr, nullptr, &status);
+  std::string out = status == 0 && readable ? readable : name;
+  std::free(readable);
+  return out;
+}
+}  // namespace
+
+std::string WrongAbilityMessage(AbilityId id, const Ability& found, const std::type_info& expected) {
+  // typeid of a polymorphic reference is the object's dynamic type: the plugin's class
+  return "ability '" + std::string(id) + "': the object (a " + Demangled(typeid(found).name()) +
+         ") returned an interface that is not a " + Demangled(expected.name()) +
+         " (a bug in its FindAbility; it should return static_cast<" + Demangled(expected.name()) +
+         "*>(this))";
+}
+
 const char* SdkVersion() { return CHOREO_SDK_VERSION; }
 const char* BuildConfiguration() { return CHOREO_BUILD_CONFIGURATION; }
 unsigned long long SdkBuildTag() { return CHOREO_BUILD_TAG; }
@@ -159,6 +180,8 @@ unsigned long long SdkBuildTag() { return CHOREO_BUILD_TAG; }
 namespace choreo::sdk {
 PrepareContext::~PrepareContext() = default;
 WorldAccess::~WorldAccess() = default;
+Ability::~Ability() = default;
+CharacterAbility::~CharacterAbility() = default;
 Object::~Object() = default;
 Simulator::~Simulator() = default;
 Integrator::~Integrator() = default;

@@ -96,6 +96,27 @@ class BadInputTest(TempDirMixin, unittest.TestCase):
         self.assertEqual(len(data["time"]), 21)
         self.assertAlmostEqual(data["time"][-1], 0.2, places=12)
 
+    def test_an_int_thrown_on_a_worker_thread_is_reported_and_keeps_the_recording(self):
+        rec = os.path.join(self.tmp, "throw.chrec")
+        scene = write_scene(self.tmp, "import choreo\nworld = choreo.World(dt=0.01, threads=2)\n"
+                            "world.add('choreo.particles.spring_chain', name='ok')\n"
+                            "world.add('choreo_test.faulty.throw_int', name='bad', throw_after=0.205)\n"
+                            "world.run(until=1)\n")
+        r = run_choreo("run", scene, "--record", rec, env={"CHOREO_PLUGIN_PATH": TEST_PLUGINS})
+        self.assertGreater(r.returncode, 0, "expected a clean failure, got " + str(r.returncode) + r.stderr)
+        self.assertIn("simulator 'bad' (choreo_test.faulty.throw_int, plugin 0.0.1): its step threw at "
+                      "step 21 an exception not derived from std::exception", r.stderr)
+        data = choreo.load(rec)
+        self.assertEqual(len(data["time"]), 22)
+
+    def test_a_handle_of_another_world_is_refused(self):
+        r = self.run_scene("other = choreo.World(dt=0.01)\n"
+                           "chain = other.add('choreo.particles.spring_chain', name='c')\n"
+                           "world.add('choreo.particles.spring_chain', name='c')\n"
+                           "world.get(chain)\n")
+        self.assertIn("stale object handle", r.stderr)
+        self.assertIn("it belongs to another world", r.stderr)
+
     def test_missing_scene_and_bad_options(self):
         r = run_choreo("run", os.path.join(self.tmp, "missing.py"))
         self.assertEqual(r.returncode, 1)

@@ -13,13 +13,33 @@ endforeach()
 add_library(choreo_header_self_test OBJECT ${header_tests})
 target_link_libraries(choreo_header_self_test PRIVATE choreo::sdk choreo_flags)
 
-add_executable(choreo_unit_tests
-  core/geometry_test.cc
-  core/param_validation_test.cc
+# the kernel's own tests: the world, its threads, loading and recording. The tsan preset builds
+# and runs just these (label "kernel") under ThreadSanitizer.
+add_executable(choreo_kernel_tests
   core/plugin_registry_test.cc
   core/recorder_test.cc
   core/world_test.cc
+  core/world_threads_test.cc)
+target_link_libraries(choreo_kernel_tests PRIVATE choreo::core choreo_flags GTest::gtest_main
+  GTest::gmock)
+target_include_directories(choreo_kernel_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
+target_compile_definitions(choreo_kernel_tests PRIVATE
+  CHOREO_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
+  CHOREO_TEST_PLUGIN_DIR="${CHOREO_TEST_PLUGIN_DIR}"
+  CHOREO_BUILD_PLUGIN_DIR="${CHOREO_PLUGIN_OUTPUT_DIR}")
+add_dependencies(choreo_kernel_tests choreo_test_plugins choreo_integrators choreo_particles
+  choreo_environments)
+if(TARGET choreo_articulated)
+  add_dependencies(choreo_kernel_tests choreo_articulated)
+endif()
+gtest_discover_tests(choreo_kernel_tests TEST_PREFIX "core." PROPERTIES LABELS "unit;kernel"
+  DISCOVERY_TIMEOUT 60)
+
+add_executable(choreo_unit_tests
+  core/geometry_test.cc
+  core/param_validation_test.cc
   core/mjcf_import_test.cc
+  sdk/abi_layout_test.cc
   sdk/builtin_characters_test.cc
   sdk/character_test.cc
   sdk/bvh_export_test.cc

@@ -86,7 +86,7 @@ class ObjectProxy:
 
     @property
     def _choreo_ref(self):
-        return (self._index, 0, self._name)
+        return (self._index, self._world._w.generation(), self._name)
 
     def _param_names(self):
         return [p["name"] for p in self._world._w.schema(self._index)]
@@ -257,6 +257,9 @@ class World:
         if isinstance(handle_or_name, Handle):
             index = self._w.resolve(handle_or_name.index, handle_or_name.generation)
         elif isinstance(handle_or_name, ObjectProxy):
+            if handle_or_name._world is not self:
+                raise SceneError(f"object '{handle_or_name._name}' belongs to another world; "
+                                 "look it up in this world by name")
             index = handle_or_name._index
         else:
             index = self._w.find(str(handle_or_name))

@@ -42,8 +42,8 @@ class Pusher final : public sdk::Controller {
     binding_ = b.value();
     return sdk::Status::Ok();
   }
-  void Compute(const sdk::StepContext& ctx, sdk::StateView) override {
-    ctx.world->CommandsOf(binding_.object)[binding_.offset] = force_;
+  void Compute(const sdk::StepContext&, sdk::StateView, sdk::CommandView commands) override {
+    commands[binding_][0] = force_;
   }
 
  private:

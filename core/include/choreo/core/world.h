@@ -26,7 +26,8 @@ struct SourceLocation {
   std::string Prefix() const;
 };
 
-/// A handle to an object of a world: index plus generation, so stale use is detected.
+/// A handle to an object of a world: index plus generation. Every world of the process has its own
+/// generation, so a handle used on a world it does not belong to is refused as stale.
 struct ObjectHandle {
   uint32_t index = 0xffffffffu;
   uint32_t generation = 0;
@@ -130,11 +131,14 @@ class World {
   /// The index behind a handle, or an error when it is stale.
   sdk::Result<uint32_t> Resolve(ObjectHandle handle) const;
   ObjectHandle HandleOf(uint32_t index) const;
+  /// The generation every handle of this world carries (unique among the process's worlds).
+  uint32_t generation() const;
   /// The plugin object (after Prepare).
   sdk::Object* ObjectAt(uint32_t index) const;
   /// The state of an object (after Prepare).
   sdk::ConstStateView StateOf(uint32_t index) const;
-  /// The command array of a simulator (after Prepare).
+  /// The command array of a simulator (after Prepare), read-only: plugins see only the slots
+  /// they bound (sdk::CommandView).
   std::span<const double> CommandsOf(uint32_t index) const;
 
   /// Probe and action names of an object (after Prepare).

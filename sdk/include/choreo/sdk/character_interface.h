@@ -7,6 +7,7 @@
 #include "choreo/sdk/character.h"
 #include "choreo/sdk/draw_list.h"
 #include "choreo/sdk/export.h"
+#include "choreo/sdk/object.h"
 #include "choreo/sdk/params.h"
 #include "choreo/sdk/state.h"
 
@@ -32,10 +33,10 @@ namespace choreo::sdk {
 
 /// The ability of every character simulator (Object::As<CharacterAbility>()): its model, which
 /// controllers (PD, antagonistic actuators) and motion tools read.
-class CharacterAbility {
+class CHOREO_SDK_API CharacterAbility : public Ability {
  public:
   static constexpr const char* kAbilityId = "choreo.ability.character";
-  virtual ~CharacterAbility() = default;
+  ~CharacterAbility() override;
   /// The simulated model; its q and v layout is the simulator's state layout.
   virtual const CharacterModel& Model() const = 0;
 };

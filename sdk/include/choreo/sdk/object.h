@@ -2,7 +2,10 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
 #include <string_view>
+#include <type_traits>
+#include <typeinfo>
 
 #include "choreo/sdk/draw_list.h"
 #include "choreo/sdk/export.h"
@@ -19,28 +22,49 @@ class Simulator;
 /// `static constexpr const char* kAbilityId = "choreo.ability.name";`.
 using AbilityId = const char*;
 
+/// The base of every optional ability interface (CharacterAbility, InteractiveViewer,
+/// PickTarget, ...). Its type information lives once, in libchoreo_sdk.so, so Object::As<T>()
+/// can check with dynamic_cast that an object handed back the interface it was asked for.
+class CHOREO_SDK_API Ability {
+ public:
+  virtual ~Ability();
+};
+
+/// The message of Object::As<T>() when FindAbility(id) returned an interface of another type.
+CHOREO_SDK_API std::string WrongAbilityMessage(AbilityId id, const Ability& found,
+                                               const std::type_info& expected);
+
 /// Passed to Prepare: the scene as built, and the binding of command slots.
 class CHOREO_SDK_API PrepareContext {
  public:
   virtual ~PrepareContext();
-  /// Binds the command slot `slot` of the simulator `target` for writing by the preparing object.
-  /// Fails (naming target, slot and the other writer) when the slot is missing or already has a
-  /// writer and is not additive.
+  /// Binds the command slot `slot` of the simulator `target` for writing by the preparing
+  /// controller (only controllers bind). The binding indexes the CommandView that the
+  /// controller's Compute receives. Fails (naming target, slot and the other writer) when the
+  /// slot is missing or already has a writer and is not additive.
   virtual Result<CommandBinding> BindCommand(const ObjectRef& target, std::string_view slot) = 0;
   /// The simulator an OBJECT parameter refers to, or an error naming what it is instead.
   virtual Result<Simulator*> SimulatorOf(const ObjectRef& ref) = 0;
-  /// World index of the referenced object (for StepContext::StateOf).
+  /// World index of the referenced object, for WorldAccess::StateOf during steps. Asking for it
+  /// declares that the preparing object reads that object's state: when both are controllers,
+  /// the world orders them (scene order) instead of running them in parallel. Reading another
+  /// controller's state without this declaration stops the run with a message (DESIGN.md §4,
+  /// docs/architecture.md "Threads").
   virtual Result<uint32_t> IndexOf(const ObjectRef& ref) = 0;
 };
 
-/// Read access to the whole world during a step, for controllers and environments.
+/// Read access to other objects' state during a step. Each object gets its own accessor, so the
+/// world knows who reads what. Rules (docs/architecture.md "Threads"): in the controller phase a
+/// controller may read simulators, environments, itself and the controllers it declared with
+/// PrepareContext::IndexOf; in the simulator phase a simulator may read environments,
+/// controllers and itself, never another simulator (they advance in parallel). A read outside
+/// these rules returns zeros (not the live state another thread may be writing) and stops the run
+/// after the phase with an error naming both objects.
 class CHOREO_SDK_API WorldAccess {
  public:
   virtual ~WorldAccess();
   /// The state of the object at world index `index`; valid for the current call.
   virtual ConstStateView StateOf(uint32_t index) const = 0;
-  /// The command array of the simulator at `index` (writable by its bound controllers only).
-  virtual std::span<double> CommandsOf(uint32_t index) const = 0;
 };
 
 /// What every per-step call receives. Arguments are bundled so the ABI can grow.
@@ -83,15 +107,23 @@ class CHOREO_SDK_API Object {
     (void)out;
   }
 
-  /// An optional ability (see AbilityId), or nullptr when absent.
+  /// An optional ability (see AbilityId), or nullptr when absent. Throws sdk::Error when the
+  /// object handed back an interface of another type for T's id (a plugin bug), so the caller
+  /// gets a message instead of undefined behaviour.
   template <class T>
   T* As() {
-    return static_cast<T*>(FindAbility(T::kAbilityId));
+    static_assert(std::is_base_of_v<Ability, T>, "abilities derive from sdk::Ability");
+    Ability* found = FindAbility(T::kAbilityId);
+    if (!found) return nullptr;
+    T* typed = dynamic_cast<T*>(found);
+    if (!typed) throw Error(WrongAbilityMessage(T::kAbilityId, *found, typeid(T)));
+    return typed;
   }
 
  protected:
-  /// Override to expose abilities: compare `id` (by string) and return the interface pointer.
-  virtual void* FindAbility(std::string_view id) {
+  /// Override to expose abilities: compare `id` (by string) and return the interface, e.g.
+  /// `return static_cast<sdk::CharacterAbility*>(this);`.
+  virtual Ability* FindAbility(std::string_view id) {
     (void)id;
     return nullptr;
   }

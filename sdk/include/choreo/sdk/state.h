@@ -5,8 +5,10 @@
 #include <functional>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
+#include "choreo/sdk/assert.h"
 #include "choreo/sdk/status.h"
 
 namespace choreo::sdk {
@@ -52,11 +54,52 @@ struct CommandSlot {
   std::string doc;
 };
 
-/// Where a bound command slot lives inside its simulator's command array.
+/// A command slot a controller bound in Prepare (PrepareContext::BindCommand): its place in the
+/// CommandView the controller's Compute receives. It carries no world index and no offset, so a
+/// controller can reach no command but the ones it bound.
 struct CommandBinding {
-  uint32_t object = 0;  ///< world index of the simulator
-  int32_t offset = 0;   ///< first real of the slot in the simulator's command array
-  int32_t size = 0;     ///< reals in the slot
+  static constexpr uint32_t kUnbound = 0xffffffffu;
+  uint32_t slot = kUnbound;  ///< index into the binder's CommandView, in bind order
+  int32_t size = 0;          ///< reals in the slot
+  /// True once BindCommand filled it.
+  bool bound() const { return slot != kUnbound; }
+};
+
+/// One bound slot as a CommandView holds it.
+struct BoundCommand {
+  std::span<double> values;  ///< the slot's reals in the target's command array
+  std::string_view slot;     ///< the slot's name ("torque")
+  std::string_view target;   ///< the scene name of the simulator it belongs to
+};
+
+/// The command slots one controller bound, in bind order; valid for one Compute call. Reads and
+/// writes touch only those slots. Additive slots start the step at zero and each writer adds.
+class CommandView {
+ public:
+  CommandView() = default;
+  explicit CommandView(std::span<const BoundCommand> slots) : slots_(slots) {}
+  /// The reals of a slot this controller bound.
+  std::span<double> operator[](const CommandBinding& binding) const {
+    CHOREO_ASSERT(binding.slot < slots_.size(), "CommandView: the binding is not one of this "
+                                                "controller's (bind it in Prepare)");
+    return slots_[binding.slot].values;
+  }
+  /// The reals of the bound slot called `slot` (of `target` when given); asserts when this
+  /// controller bound no such slot. A linear search: prefer a CommandBinding in Compute.
+  std::span<double> Slot(std::string_view slot, std::string_view target = {}) const {
+    for (const BoundCommand& b : slots_) {
+      if (b.slot == slot && (target.empty() || b.target == target)) return b.values;
+    }
+    CHOREO_ASSERT(false, "CommandView::Slot: this controller bound no slot of that name");
+    return {};
+  }
+  /// Number of bound slots.
+  size_t size() const { return slots_.size(); }
+  /// The bound slots, in bind order.
+  std::span<const BoundCommand> slots() const { return slots_; }
+
+ private:
+  std::span<const BoundCommand> slots_;
 };
 
 /// An array returned by a probe: row-major data with its shape ({} for a scalar, {3}, {N, 3}).

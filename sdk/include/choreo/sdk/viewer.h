@@ -75,7 +75,7 @@ struct ViewerOptions {
 };
 
 /// The ability of a renderer that can run an interactive window (Object::As<InteractiveViewer>).
-class CHOREO_SDK_API InteractiveViewer {
+class CHOREO_SDK_API InteractiveViewer : public Ability {
  public:
   static constexpr const char* kAbilityId = "choreo.ability.interactive_viewer";
   virtual ~InteractiveViewer();
@@ -85,7 +85,7 @@ class CHOREO_SDK_API InteractiveViewer {
 };
 
 /// The ability of an environment that takes mouse picks (the quadruped's terrain places cubes).
-class CHOREO_SDK_API PickTarget {
+class CHOREO_SDK_API PickTarget : public Ability {
  public:
   static constexpr const char* kAbilityId = "choreo.ability.pick_target";
   virtual ~PickTarget();
