@@ -52,7 +52,7 @@ case "$mode" in
       build tsan --target choreo_kernel_tests
       echo "== kernel tests under ThreadSanitizer"
       TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1" \
-        ctest --test-dir build/tsan -L kernel --output-on-failure -j"$jobs"
+        ctest --test-dir build/tsan -R '^core\.' --output-on-failure -j"$jobs"
     fi
     ;;
   *)

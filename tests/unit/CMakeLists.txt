@@ -14,7 +14,7 @@ add_library(choreo_header_self_test OBJECT ${header_tests})
 target_link_libraries(choreo_header_self_test PRIVATE choreo::sdk choreo_flags)
 
 # the kernel's own tests: the world, its threads, loading and recording. The tsan preset builds
-# and runs just these (label "kernel") under ThreadSanitizer.
+# and runs just these (the only "core." tests it builds) under ThreadSanitizer.
 add_executable(choreo_kernel_tests
   core/plugin_registry_test.cc
   core/recorder_test.cc
@@ -32,7 +32,7 @@ add_dependencies(choreo_kernel_tests choreo_test_plugins choreo_integrators chor
 if(TARGET choreo_articulated)
   add_dependencies(choreo_kernel_tests choreo_articulated)
 endif()
-gtest_discover_tests(choreo_kernel_tests TEST_PREFIX "core." PROPERTIES LABELS "unit;kernel"
+gtest_discover_tests(choreo_kernel_tests TEST_PREFIX "core." PROPERTIES LABELS unit
   DISCOVERY_TIMEOUT 60)
 
 add_executable(choreo_unit_tests
