@@ -7,6 +7,7 @@ set(CHOREO_SDK_HEADERS
   include/choreo/sdk/motion_filter.h include/choreo/sdk/object.h include/choreo/sdk/params.h
   include/choreo/sdk/plugin.h include/choreo/sdk/plugin_abi.h include/choreo/sdk/renderer.h
   include/choreo/sdk/simulator.h include/choreo/sdk/state.h include/choreo/sdk/status.h
+  include/choreo/sdk/step_report.h
   include/choreo/sdk/version.h include/choreo/sdk/viewer.h)
 set(CHOREO_SDK_HEADERS ${CHOREO_SDK_HEADERS} PARENT_SCOPE)
 

@@ -107,6 +107,7 @@ std::string JsonNumber(double x) {
 }
 
 // a JSON summary of every world the scene made: time, steps, hash, each simulator's centre of mass
+// and step report (not-converged steps, Newton iterations, worst residual)
 std::string Summary(double wall_seconds) {
   std::ostringstream s;
   s << "{\n  \"wall_seconds\": " << JsonNumber(wall_seconds) << ",\n  \"worlds\": [";
@@ -130,6 +131,17 @@ std::string Summary(double wall_seconds) {
         if (com.ok()) {
           s << ", \"center_of_mass\": [" << JsonNumber(com.value().data[0]) << ", "
             << JsonNumber(com.value().data[1]) << ", " << JsonNumber(com.value().data[2]) << "]";
+        }
+        auto report = world.StepReportOf(static_cast<uint32_t>(i));
+        if (report.ok()) {
+          const core::SimulatorReport& r = report.value();
+          s << ", \"step_report\": {\"not_converged_steps\": " << r.not_converged_steps
+            << ", \"first_not_converged_step\": "
+            << (r.first_not_converged_step < 0 ? std::string("null")
+                                               : std::to_string(r.first_not_converged_step))
+            << ", \"newton_iterations\": " << r.newton_iterations
+            << ", \"max_residual\": " << JsonNumber(r.max_residual)
+            << ", \"tolerance\": " << JsonNumber(r.tolerance) << "}";
         }
       }
       s << "}";

@@ -264,6 +264,35 @@ PYBIND11_MODULE(_choreo, m) {
            [](PyWorld& self, uint32_t i, const std::string& name, py::object value) {
              Check(self.w().SetParam(i, name, ToValue(value, name)));
            })
+      .def("step_report",
+           [](PyWorld& self, uint32_t i) {
+             const auto r = Take(self.w().StepReportOf(i));
+             auto flag_names = [](uint32_t flags) {
+               py::list names;
+               if (flags & choreo::sdk::StepReport::kNotConverged) names.append("not_converged");
+               return names;
+             };
+             py::dict last;
+             last["flags"] = flag_names(r.last.flags);
+             last["newton_iterations"] = r.last.newton_iterations;
+             last["max_residual"] = r.last.max_residual;
+             py::dict d;
+             d["steps"] = r.steps;
+             d["flags"] = flag_names(r.flags);
+             d["not_converged_steps"] = r.not_converged_steps;
+             d["first_not_converged_step"] =
+                 r.first_not_converged_step < 0 ? py::object(py::none())
+                                                : py::object(py::int_(r.first_not_converged_step));
+             d["first_not_converged_time"] =
+                 r.first_not_converged_step < 0 ? py::object(py::none())
+                                                : py::object(py::float_(r.first_not_converged_time));
+             d["newton_iterations"] = r.newton_iterations;
+             d["max_residual"] = r.max_residual;
+             d["tolerance"] = r.tolerance;
+             d["max_iterations"] = r.max_iterations;
+             d["last"] = last;
+             return d;
+           })
       .def("snapshot", [](PyWorld& self) { return py::bytes(self.w().Snapshot()); })
       .def("restore",
            [](PyWorld& self, py::bytes b) { Check(self.w().Restore(std::string(b))); })

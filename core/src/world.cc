@@ -165,6 +165,10 @@ struct World::Impl : public sdk::PrepareContext, public sdk::WorldAccess {
   World::View view;
   uint32_t preparing = 0;  // index of the object inside Prepare (for BindCommand)
   std::vector<std::string> step_errors;  // one per simulator, filled by worker threads
+  // numerical trouble: one slot per object for the step in flight (each written by its
+  // simulator's worker only), merged after the simulator phase into the run totals
+  std::vector<sdk::StepReport> step_reports;
+  std::vector<SimulatorReport> run_reports;
   std::mutex log_mutex;
 
   // ---- views ----
@@ -277,6 +281,7 @@ struct World::Impl : public sdk::PrepareContext, public sdk::WorldAccess {
     return error;
   }
   void MaybeFrame(World& self);
+  void MergeStepReports();
   sdk::Status CheckFinite(const Entry& e);
   sdk::Status SampleRecording();
   void CollectRecordedFields(std::vector<RecordedField>& out);
@@ -664,6 +669,8 @@ sdk::Status World::Prepare() {
     return ok;
   }
   w.step_errors.assign(w.entries.size(), "");
+  w.step_reports.assign(w.entries.size(), {});
+  w.run_reports.assign(w.entries.size(), {});
   std::set<uint32_t> written;
   w.controllers_independent = true;
   for (uint32_t i : w.controllers) {
@@ -775,6 +782,8 @@ sdk::Status World::Impl::StepOnce() {
     Entry& e = entries[simulators[k]];
     sdk::StepContext ctx = base;
     ctx.host = e.host.get();
+    step_reports[simulators[k]] = {};
+    ctx.report = &step_reports[simulators[k]];
     sdk::Simulator* sim = e.simulator();
     try {
       sdk::StateView state = View(e);
@@ -813,6 +822,7 @@ sdk::Status World::Impl::StepOnce() {
     sdk::Status finite = CheckFinite(e);
     if (!finite.ok()) step_errors[simulators[k]] = finite.message();
   });
+  MergeStepReports();
   // the first simulator in scene order with a problem is the one reported, whatever the threads
   for (uint32_t i : simulators) {
     if (!step_errors[i].empty()) return TakeStepError(i);
@@ -823,6 +833,35 @@ sdk::Status World::Impl::StepOnce() {
   // 5. the recorder samples at its rate
   if (recorder && step % recorder->every() == 0) return SampleRecording();
   return sdk::Status::Ok();
+}
+
+void World::Impl::MergeStepReports() {
+  for (uint32_t i : simulators) {
+    const sdk::StepReport& r = step_reports[i];
+    SimulatorReport& run = run_reports[i];
+    ++run.steps;
+    run.flags |= r.flags;
+    run.newton_iterations += r.newton_iterations;
+    run.max_residual = std::max(run.max_residual, r.max_residual);
+    if (r.tolerance > 0.0) run.tolerance = r.tolerance;
+    if (r.max_iterations > 0) run.max_iterations = r.max_iterations;
+    run.last = r;
+    if (!(r.flags & sdk::StepReport::kNotConverged)) continue;
+    if (++run.not_converged_steps > 1) continue;
+    // the first time per simulator: one line with what happened and what to change
+    run.first_not_converged_step = step;
+    run.first_not_converged_time = time;
+    const Entry& e = entries[i];
+    const std::string integ = e.integrator_id.empty() ? settings.integrator : e.integrator_id;
+    Warn("simulator " + e.Describe() + ": integrator " + integ + " did not converge at step " +
+         std::to_string(step) + " (t = " + sdk::FormatValue(time) + " s): residual " +
+         sdk::FormatValue(r.max_residual) + " after " + std::to_string(r.newton_iterations) +
+         " Newton iterations, tolerance " + sdk::FormatValue(r.tolerance) +
+         "; the step kept the last iterate\nhint: raise newton_iterations (now " +
+         std::to_string(r.max_iterations) + "), loosen tolerance or lower dt (now " +
+         sdk::FormatValue(settings.dt) + " s); this is logged once per simulator, "
+         "step_report() counts every step");
+  }
 }
 
 void World::Impl::CollectRecordedFields(std::vector<RecordedField>& out) {
@@ -1190,6 +1229,19 @@ void World::BuildDrawList(sdk::DrawList& out) const {
 }
 
 const std::vector<std::string>& World::warnings() const { return impl_->warnings; }
+
+sdk::Result<SimulatorReport> World::StepReportOf(uint32_t index) const {
+  const Impl& w = *impl_;
+  if (index >= w.entries.size()) {
+    return sdk::Status::Error("step report: no object at index " + std::to_string(index));
+  }
+  const Entry& e = w.entries[index];
+  if (e.info && e.kind() != CHOREO_KIND_SIMULATOR) {
+    return sdk::Status::Error("step report: object " + e.Describe() + " is " +
+                              Article(KindName(e.kind())) + "; only simulators have one");
+  }
+  return index < w.run_reports.size() ? w.run_reports[index] : SimulatorReport{};
+}
 
 ProgressFn TerminalProgress() {
   if (!isatty(STDERR_FILENO)) return {};

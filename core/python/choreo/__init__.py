@@ -109,6 +109,15 @@ class ObjectProxy:
         self._world._prepare()
         return list(self._world._w.action_names(self._index))
 
+    def step_report(self):
+        """Numerical trouble of this simulator since the world was prepared, as a dict: `steps`,
+        `flags` (names, e.g. ["not_converged"]), `not_converged_steps`,
+        `first_not_converged_step` and `_time` (None when none), `newton_iterations` (all steps),
+        `max_residual` (worst final residual), `tolerance`, `max_iterations` and `last` (the
+        latest step's flags, newton_iterations and max_residual). SceneError for other kinds."""
+        self._world._prepare()
+        return self._world._w.step_report(self._index)
+
     def __getattr__(self, attr):
         if attr.startswith("__"):
             raise AttributeError(attr)
@@ -146,7 +155,7 @@ class ObjectProxy:
         if self._world._w.prepared():
             names += list(self._world._w.probe_names(self._index))
             names += list(self._world._w.action_names(self._index))
-        return sorted(set(names) | {"params", "schema", "probes", "actions"})
+        return sorted(set(names) | {"params", "schema", "probes", "actions", "step_report"})
 
     def __repr__(self):
         return f"<choreo object '{self._name}'>"
@@ -266,6 +275,12 @@ class World:
     def objects(self):
         """Every object as a dict (name, type, kind), in scene order."""
         return self._w.objects()
+
+    def step_report(self):
+        """Every simulator's step report (see ObjectProxy.step_report), by name, in scene order."""
+        self._prepare()
+        return {o["name"]: self._w.step_report(i)
+                for i, o in enumerate(self._w.objects()) if o["kind"] == "simulator"}
 
     def camera(self, eye=None, target=None, follow=None, fov=0.8):
         """How renderers see the scene (`choreo run --render`): eye and target in metres (default:

@@ -82,6 +82,21 @@ struct ObjectInfo {
   std::string plugin_version;
 };
 
+/// One simulator's numerical trouble over the world's life: every step's sdk::StepReport, merged
+/// after the simulator phase in scene order (so the totals do not depend on the thread count).
+struct SimulatorReport {
+  int64_t steps = 0;                        ///< steps the simulator was advanced
+  uint32_t flags = 0;                       ///< OR of every step's sdk::StepReport flags
+  int64_t not_converged_steps = 0;          ///< steps flagged StepReport::kNotConverged
+  int64_t first_not_converged_step = -1;    ///< index of the first such step, -1 when none
+  double first_not_converged_time = 0.0;    ///< its start time, s
+  int64_t newton_iterations = 0;            ///< Newton iterations over all steps
+  double max_residual = 0.0;                ///< worst final residual over all steps
+  double tolerance = 0.0;                   ///< the solver's tolerance (0 when nothing solved)
+  int32_t max_iterations = 0;               ///< the solver's iteration limit (0 when none)
+  sdk::StepReport last;                     ///< the latest step's report
+};
+
 class World {
  public:
   /// A world with validated settings; the error names the bad setting.
@@ -188,6 +203,11 @@ class World {
 
   /// Messages for the log: the kernel's and the objects' warnings since creation.
   const std::vector<std::string>& warnings() const;
+  /// The step report of the simulator at `index` since Prepare (zeros before the first step), or
+  /// an error naming the object when it is not a simulator. The first step of a run flagged
+  /// not converged also logs one warning per simulator (naming simulator, integrator, step,
+  /// residual and tolerance); later ones are only counted here.
+  sdk::Result<SimulatorReport> StepReportOf(uint32_t index) const;
 
   struct Impl;  ///< private; public only so the kernel's helper classes can name it
 

@@ -10,6 +10,7 @@
 #include "choreo/sdk/params.h"
 #include "choreo/sdk/state.h"
 #include "choreo/sdk/status.h"
+#include "choreo/sdk/step_report.h"
 
 namespace choreo::sdk {
 
@@ -51,6 +52,10 @@ struct StepContext {
   glm::dvec3 gravity{0.0, 0.0, -9.81};  ///< m/s²
   Host* host = nullptr;               ///< the called object's services
   const WorldAccess* world = nullptr; ///< other objects' state (controllers, environments)
+  /// Where integrators and self-integrating simulators report numerical trouble of this step
+  /// (zeroed by the world before each step; written from this simulator's thread only). Null
+  /// outside the simulator phase and when a caller (a test, a benchmark) does not collect it.
+  StepReport* report = nullptr;
 };
 
 /// The base of every plugin object. Hooks are optional and defaulted.
