@@ -84,6 +84,8 @@ SpringMesh::SpringMesh(const sdk::Params& params, sdk::Host& host, Topology topo
     : s_(FromParams(params, topology)), host_(&host) {
   Build();
   CheckTimeStep(host.TimeStep());
+  const std::string collapse = CollapseWarning(host.Gravity());
+  if (!collapse.empty()) host.Log(sdk::LogLevel::kWarning, collapse);
 }
 
 SpringMesh::SpringMesh(const SpringMeshSettings& settings, sdk::Host* host, double dt)
@@ -275,6 +277,29 @@ void SpringMesh::CheckTimeStep(double dt) {
                      "True to run anyway");
   }
   if (host_) host_->Log(sdk::LogLevel::kWarning, what + "; the run may blow up");
+}
+
+// ---- gravity ----
+
+std::string SpringMesh::CollapseWarning(const glm::dvec3& gravity) const {
+  // only a floor holds the cage up against gravity; in free space it falls undeformed
+  const double down = -gravity.z;
+  if (!s_.floor || !(down > 0.0)) return "";
+  const double sag = s_.mass * down / (2.0 * s_.stiffness);
+  constexpr double kMaxSagFraction = 0.15;
+  if (!(sag > kMaxSagFraction * s_.height)) return "";
+  // the world each preset was tuned in (digest [C]; the factories' example configurations)
+  const bool snake = s_.topology == Topology::kPyramid;
+  const char* body = snake ? "snake" : "worm";
+  const char* tuned = snake ? "gravity (0, 0, -0.3) and dt 0.009: World(dt=0.009, gravity=(0, 0, -0.3))"
+                            : "gravity (0, 0, -0.05) and dt 0.03: World(dt=0.03, gravity=(0, 0, -0.05))";
+  return "gravity (" + Num(gravity.x) + ", " + Num(gravity.y) + ", " + Num(gravity.z) +
+         ") m/s^2 would flatten the " + body + " (static sag m*g/(2*k_s) = " + Num(sag) +
+         " of height " + Num(s_.height) + ", " + Num(100.0 * sag / s_.height) +
+         " %; it stays upright below " + Num(100.0 * kMaxSagFraction) +
+         " %); the preset was tuned for " + tuned + ", or raise 'stiffness' (now " +
+         Num(s_.stiffness) + ") to at least " +
+         Num(s_.mass * down / (2.0 * kMaxSagFraction * s_.height));
 }
 
 // ---- state ----

@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <array>
+#include <string>
 #include <vector>
 
 #include <glm/geometric.hpp>
@@ -123,6 +124,12 @@ class SpringMesh : public sdk::Simulator {
   double MaxStrain(std::span<const double> q, std::span<const double> rest) const;
   /// The estimated explicit stability limit of the damping term, 2 / λ_max(M⁻¹C) at rest.
   double StableDtEstimate() const { return dt_estimate_; }
+  /// Why `gravity` would flatten this mesh on its floor, or "" when it would not. The estimate
+  /// of digest §2.4: a top node rests on about two springs, so its static sag is
+  /// m·|g_z| / (2·k_s); above 15 % of the body height the cage flattens (at the world default
+  /// of 9.81 the preset snake sags 245 % of its height). The text names the sag, the world's
+  /// gravity and the values the preset was tuned for, as a World(...) call to copy.
+  std::string CollapseWarning(const glm::dvec3& gravity) const;
   /// Outline edges tested against obstacles (§6.2), as node pairs.
   const std::vector<std::pair<int, int>>& outline() const { return outline_; }
 

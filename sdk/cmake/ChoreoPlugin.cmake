@@ -10,14 +10,66 @@
 #
 # Makes the MODULE target choreo_<NAME> (alias choreo::plugin::<NAME>), writing <NAME>.so into
 # CHOREO_PLUGIN_OUTPUT_DIR (default: <build>/plugins), and a ctest case conformance.<NAME> when the
-# choreo executable is known.
+# choreo executable is known. A plugin skipped by REQUIRES still lists conformance.<NAME> and its
+# gtest cases in ctest, each reporting Skipped with the option that is OFF.
 include_guard(GLOBAL)
+
+# choreo_skipped_test(NAME REASON [LABEL]): a ctest case (label LABEL, default unit) that
+# reports Skipped, printing REASON, where a test could not be built; so a build without an
+# optional library shows what it did not check instead of silently having fewer tests.
+function(choreo_skipped_test name reason)
+  set(label unit)
+  if(ARGC GREATER 2)
+    set(label ${ARGV2})
+  endif()
+  add_test(NAME ${name} COMMAND ${CMAKE_COMMAND} -E echo "SKIPPED: ${name}: ${reason}")
+  set_tests_properties(${name} PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED: " LABELS ${label})
+endfunction()
+
+# choreo_skipped_gtests(PREFIX FILE MACRO REASON): a Skipped case (choreo_skipped_test) for each
+# TEST/TEST_F/TEST_P of the gtest source FILE, named PREFIX<Suite>.<Name> as gtest_discover_tests
+# would name it (TEST_P: without the instantiation and parameter parts). With MACRO, only the
+# tests between `#ifdef MACRO` and its `#else`/`#endif` count; with MACRO "" the whole file.
+function(choreo_skipped_gtests prefix file macro reason)
+  file(STRINGS ${file} lines REGEX "^(#if|#else|#elif|#endif|TEST)")
+  set(depth 0)
+  if(macro STREQUAL "")
+    set(depth 1)
+  endif()
+  foreach(line IN LISTS lines)
+    if(depth EQUAL 0)
+      if(line MATCHES "^#ifdef ${macro}( |$)" OR line MATCHES "^#if defined\\(${macro}\\)")
+        set(depth 1)
+      endif()
+    elseif(line MATCHES "^#if")
+      math(EXPR depth "${depth} + 1")
+    elseif(line MATCHES "^#endif")
+      math(EXPR depth "${depth} - 1")
+    elseif(line MATCHES "^#(else|elif)" AND depth EQUAL 1 AND NOT macro STREQUAL "")
+      set(depth 0)
+    elseif(line MATCHES "^TEST(_F|_P)?\\(([A-Za-z0-9_]+), *([A-Za-z0-9_]+)\\)")
+      choreo_skipped_test(${prefix}${CMAKE_MATCH_2}.${CMAKE_MATCH_3} "${reason}")
+    endif()
+  endforeach()
+endfunction()
 
 function(choreo_add_plugin name)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;REQUIRES;TESTS" ${ARGN})
   foreach(option IN LISTS ARG_REQUIRES)
     if(NOT ${option})
       message(STATUS "choreo: plugin '${name}' skipped (${option} is OFF)")
+      set(reason "plugin '${name}' not built: ${option} is OFF")
+      if((TARGET choreo_app OR CHOREO_EXECUTABLE) AND
+         (NOT DEFINED CHOREO_BUILD_TESTS OR CHOREO_BUILD_TESTS))
+        choreo_skipped_test(conformance.${name} "${reason}" conformance)
+      endif()
+      if(CHOREO_BUILD_TESTS)
+        foreach(file IN LISTS ARG_TESTS)
+          if(file MATCHES "_test\\.cc$" AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${file})
+            choreo_skipped_gtests(${name}. ${CMAKE_CURRENT_SOURCE_DIR}/${file} "" "${reason}")
+          endif()
+        endforeach()
+      endif()
       return()
     endif()
   endforeach()

@@ -24,4 +24,7 @@ if(TARGET choreo_render_embree)
             --scene ${PROJECT_SOURCE_DIR}/scenes/render_reference.py
             --image ${CMAKE_CURRENT_SOURCE_DIR}/images/render_reference.png)
   set_tests_properties(golden.image.render_reference PROPERTIES LABELS golden TIMEOUT 300)
+else()
+  choreo_skipped_test(golden.image.render_reference
+    "the render_embree plugin was not built (CHOREO_WITH_EMBREE is OFF)" golden)
 endif()

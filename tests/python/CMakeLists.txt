@@ -6,11 +6,13 @@ set(env
   "CHOREO_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
   "CHOREO_BUILD_DIR=${CMAKE_BINARY_DIR}"
   "PYTHONDONTWRITEBYTECODE=1")
+# run_suite.py exits 77 (Skipped) when every test of a suite skipped itself in this build
 foreach(suite scene_api cli bad_input render snake viewer characters)
   add_test(NAME python.${suite}
-    COMMAND ${Python3_EXECUTABLE} -m unittest -v test_${suite}
+    COMMAND ${Python3_EXECUTABLE} run_suite.py test_${suite}
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
-  set_tests_properties(python.${suite} PROPERTIES LABELS unit ENVIRONMENT "${env}" TIMEOUT 300)
+  set_tests_properties(python.${suite} PROPERTIES LABELS unit ENVIRONMENT "${env}" TIMEOUT 300
+    SKIP_RETURN_CODE 77)
 endforeach()
 # out-of-tree plugins: install the SDK, scaffold a controller and a simulator, build, conform
 add_test(NAME python.out_of_tree

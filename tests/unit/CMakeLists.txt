@@ -32,6 +32,19 @@ target_include_directories(choreo_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/
 # the geometry tests reach the kernel's private backends, compiled in again here
 target_sources(choreo_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/src/shape_queries.cc
   ${PROJECT_SOURCE_DIR}/core/src/geometry_service.cc)
+# tests compiled out with an option OFF still appear in ctest, as Skipped naming the option
+if(NOT CHOREO_WITH_EMBREE)
+  choreo_skipped_gtests(core. ${CMAKE_CURRENT_SOURCE_DIR}/core/geometry_test.cc CHOREO_HAVE_EMBREE
+    "built with CHOREO_WITH_EMBREE=OFF")
+endif()
+if(NOT CHOREO_WITH_MUJOCO)
+  choreo_skipped_gtests(core. ${CMAKE_CURRENT_SOURCE_DIR}/core/mjcf_import_test.cc
+    CHOREO_HAVE_MUJOCO "built with CHOREO_WITH_MUJOCO=OFF")
+endif()
+if(NOT CHOREO_WITH_CERES)
+  choreo_skipped_gtests(core. ${CMAKE_CURRENT_SOURCE_DIR}/sdk/kinematics_test.cc CHOREO_HAVE_CERES
+    "built with CHOREO_WITH_CERES=OFF")
+endif()
 if(CHOREO_WITH_EMBREE)
   target_sources(choreo_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/src/embree_geometry.cc)
   target_link_libraries(choreo_unit_tests PRIVATE embree)
