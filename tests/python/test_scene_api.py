@@ -149,6 +149,76 @@ class SceneApiTest(TempDirMixin, unittest.TestCase):
         self.assertAlmostEqual(world.get(a).center_of_mass()[2], 1 - 9.81 * t * t / 2, places=12)
         self.assertAlmostEqual(world.get(b).center_of_mass()[2], 1 - 9.81 * h * h * n * (n + 1) / 2, places=12)
 
+    def _stiff_chains(self, world):
+        # a pinned chain of stiff springs swinging under gravity: one Newton iteration per step
+        # cannot reach 1e-12 m/s; the second chain keeps the defaults (8 iterations) and converges
+        stiff = world.add("choreo.particles.spring_chain", name="stiff", stiffness=1e5, pinned=[0],
+                          integrator="choreo.integrators.implicit_euler",
+                          integrator_params=dict(newton_iterations=1, tolerance=1e-12))
+        calm = world.add("choreo.particles.spring_chain", name="calm", start=(0, 1, 1),
+                         integrator="choreo.integrators.implicit_euler",
+                         integrator_params=dict(tolerance=1e-9))
+        return stiff, calm
+
+    def test_step_report_counts_newton_solves_that_do_not_converge(self):
+        world = choreo.World(dt=0.01, ground=None)
+        stiff, calm = self._stiff_chains(world)
+        self.assertEqual(world.get(stiff).step_report()["steps"], 0)
+        world.step(20)
+        r = world.get(stiff).step_report()
+        self.assertEqual(r["flags"], ["not_converged"])
+        self.assertEqual(r["steps"], 20)
+        self.assertEqual(r["not_converged_steps"], 20)
+        self.assertEqual(r["first_not_converged_step"], 0)
+        self.assertEqual(r["first_not_converged_time"], 0.0)
+        self.assertEqual(r["newton_iterations"], 20)
+        self.assertEqual(r["max_iterations"], 1)
+        self.assertEqual(r["tolerance"], 1e-12)
+        self.assertGreater(r["max_residual"], 1e-12)
+        self.assertEqual(r["last"]["flags"], ["not_converged"])
+        ok = world.get(calm).step_report()
+        self.assertEqual(ok["flags"], [])
+        self.assertEqual(ok["not_converged_steps"], 0)
+        self.assertIsNone(ok["first_not_converged_step"])
+        self.assertGreater(ok["newton_iterations"], 0)
+        self.assertLessEqual(ok["max_residual"], 1e-9)
+        self.assertEqual(set(world.step_report()), {"stiff", "calm"})
+        self.assertEqual(world.step_report()["stiff"], r)
+
+    def test_step_report_is_for_simulators_only(self):
+        world = choreo.World(dt=0.01)
+        world.add("choreo.particles.spring_chain", name="chain")
+        world.step(2)
+        self.assertEqual(set(world.step_report()), {"chain"})
+        with self.assertRaises(choreo.SceneError) as e:
+            world.get(world.objects()[0]["name"]).step_report()
+        self.assertIn("only simulators have one", str(e.exception))
+
+    def test_not_converged_is_logged_once_per_simulator_and_summarised(self):
+        from helpers import run_choreo, write_scene
+        scene = write_scene(self.tmp, "import choreo\n"
+                            "world = choreo.World(dt=0.01, ground=None)\n"
+                            "world.add('choreo.particles.spring_chain', name='stiff', stiffness=1e5,"
+                            " pinned=[0], integrator='choreo.integrators.implicit_euler',"
+                            " integrator_params=dict(newton_iterations=1, tolerance=1e-12))\n"
+                            "world.step(20)\n")
+        summary = os.path.join(self.tmp, "summary.json")
+        r = run_choreo("run", scene, "--quiet", "--summary", summary)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertEqual(r.stderr.count("did not converge"), 1, r.stderr)
+        self.assertIn("simulator 'stiff' (choreo.particles.spring_chain", r.stderr)
+        self.assertIn("integrator choreo.integrators.implicit_euler did not converge at step 0", r.stderr)
+        self.assertIn("tolerance 1e-12", r.stderr)
+        self.assertIn("raise newton_iterations (now 1)", r.stderr)
+        self.assertIn("lower dt (now 0.01 s)", r.stderr)
+        import json
+        with open(summary) as f:
+            objects = json.load(f)["worlds"][0]["objects"]
+        report = next(o for o in objects if o["name"] == "stiff")["step_report"]
+        self.assertEqual(report["not_converged_steps"], 20)
+        self.assertEqual(report["first_not_converged_step"], 0)
+        self.assertEqual(report["newton_iterations"], 20)
+
     def test_unknown_attribute_lists_what_exists(self):
         world, chain = self.chain_world()
         with self.assertRaises(AttributeError) as err:

@@ -162,14 +162,69 @@ class SnakeBadInputTest(TempDirMixin, unittest.TestCase):
         self.assertIn("rectilinear", r.stderr)
 
 
+class SnakeIntegratorTest(unittest.TestCase):
+    def test_rk4_applies_directional_friction_so_the_snake_advances(self):
+        # body lengths per cycle over cycles 2-3 (cycle 1 starts the wave)
+        advance = {}
+        for integrator in ("semi_implicit_euler", "rk4"):
+            world = choreo.World(dt=DT, gravity=(0.0, 0.0, -0.3))
+            world.use_integrator("choreo.integrators." + integrator)
+            snake = world.add("choreo.spring_mesh.snake", name="snake")
+            world.add("choreo.spring_mesh.muscle_wave", target=snake, period=PERIOD)
+            world.run(until=PERIOD)
+            x1 = world.get(snake).center_of_mass()[0]
+            world.run(until=3 * PERIOD)
+            x3 = world.get(snake).center_of_mass()[0]
+            advance[integrator] = (x3 - x1) / (2 * BODY_LENGTH)
+        semi, rk4 = advance["semi_implicit_euler"], advance["rk4"]
+        self.assertGreater(semi, 0.1, advance)
+        # comparable to semi-implicit Euler (before FilterVelocity: -4e-6 BL/cycle)
+        self.assertGreater(rk4, 0.8 * semi, advance)
+        self.assertLess(rk4, 1.25 * semi, advance)
+
+
+class SpringMeshGravityTest(TempDirMixin, unittest.TestCase):
+    def test_world_defaults_warn_with_the_preset_values(self):
+        scene = write_scene(self.tmp, "import choreo\nworld = choreo.World()\n"
+                                      "world.add('choreo.spring_mesh.snake', name='s')\n"
+                                      "world.add('choreo.spring_mesh.worm', name='w', origin=(0, 5, 0))\n"
+                                      "world.step(1)\n")
+        r = run_choreo("run", scene, "--quiet")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("'s': gravity (0, 0, -9.81) m/s² would flatten the snake (static sag m*g/(2*k_s) = "
+                      "1.226 of height 0.5, 245.2 %", r.stderr)
+        self.assertIn("the preset was tuned for gravity (0, 0, -0.3) and dt 0.009: "
+                      "World(dt=0.009, gravity=(0, 0, -0.3))", r.stderr)
+        self.assertIn("raise 'stiffness' (now 4) to at least 65.4", r.stderr)
+        self.assertIn("'w': gravity (0, 0, -9.81) m/s² would flatten the worm", r.stderr)
+        self.assertIn("World(dt=0.03, gravity=(0, 0, -0.05))", r.stderr)
+
+    def test_the_tuned_worlds_and_free_space_do_not_warn(self):
+        scene = write_scene(self.tmp, "import choreo\n"
+                                      "a = choreo.World(dt=0.009, gravity=(0, 0, -0.3))\n"
+                                      "a.add('choreo.spring_mesh.snake')\na.step(1)\n"
+                                      "b = choreo.World(dt=0.03, gravity=(0, 0, -0.05))\n"
+                                      "b.add('choreo.spring_mesh.worm')\nb.step(1)\n"
+                                      "c = choreo.World(dt=0.001, ground=None)\n"
+                                      "c.add('choreo.spring_mesh.snake', floor=False)\nc.step(1)\n")
+        r = run_choreo("run", scene, "--quiet")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertNotIn("flatten", r.stderr)
+
+
 class SnakeScenesTest(unittest.TestCase):
     def test_every_snake_scene_runs_and_reports(self):
         scenes = os.path.join(os.environ.get("CHOREO_SOURCE_DIR", "."), "scenes")
-        for name in ("snake_undulation", "worm_rectilinear", "snake_steering", "snake_obstacles", "snake_peg_row"):
+        for name in ("snake_undulation", "worm_rectilinear", "snake_steering", "snake_obstacles", "snake_peg_row",
+                     "showcase"):
             with self.subTest(scene=name):
                 r = run_choreo("run", os.path.join(scenes, name + ".py"), "--quiet", timeout=300)
                 self.assertEqual(r.returncode, 0, r.stderr)
-                self.assertIn("per cycle", r.stdout)
+                if name != "showcase":
+                    self.assertIn("per cycle", r.stdout)
+                # the shipped worlds are the ones the presets were tuned for
+                self.assertNotIn("would flatten", r.stderr)
+                self.assertNotIn("did not converge", r.stderr)
 
 
 if __name__ == "__main__":

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <numbers>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include <glm/geometric.hpp>
@@ -278,6 +279,41 @@ TEST(ThesisStability, SnakeAtDt0012GoesUnstable) {
   std::printf("test 5 (optional): snake at dt 0.012: finite %d, strain %.3g; estimate %.5f\n",
               r.finite, r.max_strain, SpringMesh(s).StableDtEstimate());
   EXPECT_TRUE(!r.finite || r.max_strain > 1.0);
+}
+
+// ---- gravity that flattens the cage (digest §2.4) ----
+
+TEST(Gravity, TheWorldDefaultFlattensBothPresetsAndTheirTunedWorldsDoNot) {
+  const SpringMesh snake(SnakePreset()), worm(WormPreset());
+  EXPECT_EQ(snake.CollapseWarning({0, 0, -0.3}), "");
+  EXPECT_EQ(worm.CollapseWarning({0, 0, -0.05}), "");
+  const std::string s = snake.CollapseWarning({0, 0, -9.81});
+  EXPECT_NE(s.find("gravity (0, 0, -9.81) m/s² would flatten the snake (static sag "
+                   "m*g/(2*k_s) = 1.226 of height 0.5"),
+            std::string::npos)
+      << s;
+  EXPECT_NE(s.find("World(dt=0.009, gravity=(0, 0, -0.3))"), std::string::npos) << s;
+  EXPECT_NE(s.find("raise 'stiffness' (now 4) to at least 65.4"), std::string::npos) << s;
+  const std::string w = worm.CollapseWarning({0, 0, -9.81});
+  EXPECT_NE(w.find("would flatten the worm (static sag m*g/(2*k_s) = 9.81 of height 1"),
+            std::string::npos)
+      << w;
+  EXPECT_NE(w.find("World(dt=0.03, gravity=(0, 0, -0.05))"), std::string::npos) << w;
+}
+
+TEST(Gravity, TheBoundIsFifteenPercentOfTheHeightAndNeedsAFloor) {
+  // snake: sag = g/8 reaches 0.15 * 0.5 at g = 0.6
+  const SpringMesh snake(SnakePreset());
+  EXPECT_EQ(snake.CollapseWarning({0, 0, -0.59}), "");
+  EXPECT_NE(snake.CollapseWarning({0, 0, -0.61}), "");
+  EXPECT_EQ(snake.CollapseWarning({0, 0, 0}), "");
+  EXPECT_EQ(snake.CollapseWarning({0, 0, 9.81}), "") << "gravity pulling up leaves the floor";
+  SpringMeshSettings stiff = SnakePreset();
+  stiff.stiffness = 65.5;
+  EXPECT_EQ(SpringMesh(stiff).CollapseWarning({0, 0, -9.81}), "") << "the suggested stiffness";
+  SpringMeshSettings floating = SnakePreset();
+  floating.floor = false;
+  EXPECT_EQ(SpringMesh(floating).CollapseWarning({0, 0, -9.81}), "");
 }
 
 TEST(ThesisStability, EstimateMatchesTheDigestCalibration) {
