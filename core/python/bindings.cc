@@ -280,12 +280,12 @@ PYBIND11_MODULE(_choreo, m) {
              d["steps"] = r.steps;
              d["flags"] = flag_names(r.flags);
              d["not_converged_steps"] = r.not_converged_steps;
+             // None until a step did not converge
+             const bool never = r.first_not_converged_step < 0;
              d["first_not_converged_step"] =
-                 r.first_not_converged_step < 0 ? py::object(py::none())
-                                                : py::object(py::int_(r.first_not_converged_step));
+                 never ? py::object(py::none()) : py::object(py::int_(r.first_not_converged_step));
              d["first_not_converged_time"] =
-                 r.first_not_converged_step < 0 ? py::object(py::none())
-                                                : py::object(py::float_(r.first_not_converged_time));
+                 never ? py::object(py::none()) : py::object(py::float_(r.first_not_converged_time));
              d["newton_iterations"] = r.newton_iterations;
              d["max_residual"] = r.max_residual;
              d["tolerance"] = r.tolerance;

@@ -11,8 +11,8 @@
 
 namespace choreo::integrators {
 
-/// q ← q ⊕ v·h, v ← v + a(q, v)·h: first order, energy grows on oscillators. FilterVelocity acts
-/// on the new velocity after the position update, so it shapes the next step's motion.
+/// q ← q ⊕ v·h, v ← v + a(q, v)·h: first order, energy grows on oscillators. FilterVelocity
+/// acts on the new velocity after the position update, so it shapes the next step's motion.
 class ExplicitEuler final : public sdk::Integrator {
  public:
   ExplicitEuler(const sdk::Params&, sdk::Host&) {}

@@ -291,8 +291,9 @@ std::string SpringMesh::CollapseWarning(const glm::dvec3& gravity) const {
   // the world each preset was tuned in (digest [C]; the factories' example configurations)
   const bool snake = s_.topology == Topology::kPyramid;
   const char* body = snake ? "snake" : "worm";
-  const char* tuned = snake ? "gravity (0, 0, -0.3) and dt 0.009: World(dt=0.009, gravity=(0, 0, -0.3))"
-                            : "gravity (0, 0, -0.05) and dt 0.03: World(dt=0.03, gravity=(0, 0, -0.05))";
+  const char* tuned =
+      snake ? "gravity (0, 0, -0.3) and dt 0.009: World(dt=0.009, gravity=(0, 0, -0.3))"
+            : "gravity (0, 0, -0.05) and dt 0.03: World(dt=0.03, gravity=(0, 0, -0.05))";
   return "gravity (" + Num(gravity.x) + ", " + Num(gravity.y) + ", " + Num(gravity.z) +
          ") m/s² would flatten the " + body + " (static sag m*g/(2*k_s) = " + Num(sag) +
          " of height " + Num(s_.height) + ", " + Num(100.0 * sag / s_.height) +

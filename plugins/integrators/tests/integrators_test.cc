@@ -294,7 +294,8 @@ TEST(ImplicitEuler, ALinearStepConvergesInOneIterationWithItsJacobian) {
       EXPECT_EQ(report.flags, 0u) << "jacobian " << jacobian << " step " << n;
       // the exact Jacobian solves a linear step at once; a finite-difference one (relative
       // error ~1e-8) needs one more iteration to reach 1e-12
-      EXPECT_EQ(report.newton_iterations, jacobian ? 1 : 2) << "jacobian " << jacobian << " step " << n;
+      EXPECT_EQ(report.newton_iterations, jacobian ? 1 : 2)
+          << "jacobian " << jacobian << " step " << n;
       EXPECT_LE(report.max_residual, 1e-12);
     }
   }

@@ -85,16 +85,16 @@ struct ObjectInfo {
 /// One simulator's numerical trouble over the world's life: every step's sdk::StepReport, merged
 /// after the simulator phase in scene order (so the totals do not depend on the thread count).
 struct SimulatorReport {
-  int64_t steps = 0;                        ///< steps the simulator was advanced
-  uint32_t flags = 0;                       ///< OR of every step's sdk::StepReport flags
-  int64_t not_converged_steps = 0;          ///< steps flagged StepReport::kNotConverged
-  int64_t first_not_converged_step = -1;    ///< index of the first such step, -1 when none
-  double first_not_converged_time = 0.0;    ///< its start time, s
-  int64_t newton_iterations = 0;            ///< Newton iterations over all steps
-  double max_residual = 0.0;                ///< worst final residual over all steps
-  double tolerance = 0.0;                   ///< the solver's tolerance (0 when nothing solved)
-  int32_t max_iterations = 0;               ///< the solver's iteration limit (0 when none)
-  sdk::StepReport last;                     ///< the latest step's report
+  int64_t steps = 0;                      ///< steps the simulator was advanced
+  uint32_t flags = 0;                     ///< OR of every step's sdk::StepReport flags
+  int64_t not_converged_steps = 0;        ///< steps flagged StepReport::kNotConverged
+  int64_t first_not_converged_step = -1;  ///< index of the first such step, -1 when none
+  double first_not_converged_time = 0.0;  ///< its start time, s
+  int64_t newton_iterations = 0;          ///< Newton iterations over all steps
+  double max_residual = 0.0;              ///< worst final residual over all steps
+  double tolerance = 0.0;                 ///< the solver's tolerance (0 when nothing solved)
+  int32_t max_iterations = 0;             ///< the solver's iteration limit (0 when none)
+  sdk::StepReport last;                   ///< the latest step's report
 };
 
 class World {
