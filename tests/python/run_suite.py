@@ -2,6 +2,7 @@
 test of the module skipped itself (a build without the plugin or tool it needs), so a suite that
 checked nothing does not read as Passed; a partly skipped suite passes and lists its skips."""
 
+import os
 import sys
 import unittest
 
@@ -9,6 +10,8 @@ SKIPPED = 77
 
 
 def main(module):
+    # like `python -m unittest`: modules are found in the working folder
+    sys.path.insert(0, os.getcwd())
     suite = unittest.defaultTestLoader.loadTestsFromName(module)
     result = unittest.TextTestRunner(verbosity=2).run(suite)
     if not result.wasSuccessful():
