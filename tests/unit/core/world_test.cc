@@ -350,5 +350,87 @@ TEST(World, RefusesBadSettings) {
   EXPECT_THAT(World::Create(s, &Registry()).status().message(), HasSubstr("threads = 0"));
 }
 
+// ---- step reports ----
+
+// two stiff pinned chains swinging under gravity on implicit Euler with one Newton iteration
+// (cannot reach 1e-12 m/s) and a soft one with the defaults, stepped with `threads` workers
+std::unique_ptr<World> NewtonWorld(int threads) {
+  WorldSettings s;
+  s.ground = false;
+  s.dt = 0.01;
+  s.threads = threads;
+  s.integrator = "choreo.integrators.implicit_euler";
+  s.integrator_params = {{"newton_iterations", int64_t{1}}, {"tolerance", 1e-12}};
+  auto w = MakeWorld(s);
+  for (const char* name : {"a", "b"}) {
+    auto params = Chain(20, 1e5);
+    params["pinned"] = std::vector<double>{0.0};
+    (void)w->Add("choreo.particles.spring_chain", name, params, {});
+  }
+  auto soft = Chain(5, 10.0);
+  soft["start"] = glm::dvec3(0, 1, 1);
+  (void)w->Add("choreo.particles.spring_chain", "soft", soft, {}, "choreo.integrators.implicit_euler",
+               {{"tolerance", 1e-9}});
+  EXPECT_TRUE(w->Prepare().ok());
+  return w;
+}
+
+TEST(World, StepReportsCountNotConvergedStepsAndWarnOncePerSimulator) {
+  auto w = NewtonWorld(1);
+  ASSERT_TRUE(w->Step(30).ok());
+  for (uint32_t i : {0u, 1u}) {
+    const SimulatorReport r = w->StepReportOf(i).value();
+    EXPECT_EQ(r.steps, 30);
+    EXPECT_EQ(r.flags, sdk::StepReport::kNotConverged);
+    EXPECT_EQ(r.not_converged_steps, 30);
+    EXPECT_EQ(r.first_not_converged_step, 0);
+    EXPECT_EQ(r.newton_iterations, 30);
+    EXPECT_EQ(r.max_iterations, 1);
+    EXPECT_EQ(r.tolerance, 1e-12);
+    EXPECT_GT(r.max_residual, 1e-12);
+  }
+  const SimulatorReport soft = w->StepReportOf(2).value();
+  EXPECT_EQ(soft.flags, 0u);
+  EXPECT_EQ(soft.not_converged_steps, 0);
+  EXPECT_EQ(soft.first_not_converged_step, -1);
+  EXPECT_GE(soft.newton_iterations, 30);
+  int lines = 0;
+  for (const std::string& line : w->warnings()) {
+    if (line.find("did not converge") == std::string::npos) continue;
+    ++lines;
+    EXPECT_THAT(line, HasSubstr("integrator choreo.integrators.implicit_euler did not converge at "
+                                "step 0 (t = 0 s)"));
+    EXPECT_THAT(line, HasSubstr("tolerance 1e-12"));
+    EXPECT_THAT(line, HasSubstr("raise newton_iterations (now 1)"));
+  }
+  EXPECT_EQ(lines, 2) << "one line for 'a', one for 'b', none for 'soft'";
+  EXPECT_THAT(w->warnings().front(), HasSubstr("simulator 'a' (choreo.particles.spring_chain"));
+}
+
+TEST(World, StepReportsDoNotDependOnTheThreadCount) {
+  auto one = NewtonWorld(1), four = NewtonWorld(4);
+  ASSERT_TRUE(one->Step(25).ok());
+  ASSERT_TRUE(four->Step(25).ok());
+  EXPECT_EQ(one->StateHash(), four->StateHash());
+  for (uint32_t i = 0; i < 3; ++i) {
+    const SimulatorReport a = one->StepReportOf(i).value(), b = four->StepReportOf(i).value();
+    EXPECT_EQ(a.not_converged_steps, b.not_converged_steps);
+    EXPECT_EQ(a.newton_iterations, b.newton_iterations);
+    EXPECT_EQ(a.max_residual, b.max_residual);
+  }
+  EXPECT_EQ(one->warnings(), four->warnings()) << "same lines in the same (scene) order";
+}
+
+TEST(World, StepReportIsForSimulatorsOnly) {
+  auto w = MakeWorld();
+  (void)w->Add("choreo.particles.spring_chain", "chain", Chain(3), {});
+  ASSERT_TRUE(w->Prepare().ok());
+  auto ground = w->StepReportOf(0);
+  ASSERT_FALSE(ground.ok());
+  EXPECT_THAT(ground.status().message(), HasSubstr("is an environment; only simulators have one"));
+  EXPECT_EQ(w->StepReportOf(1).value().steps, 0);
+  EXPECT_FALSE(w->StepReportOf(7).ok());
+}
+
 }  // namespace
 }  // namespace choreo::core
