@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <mutex>
 #include <set>
@@ -853,10 +854,12 @@ void World::Impl::MergeStepReports() {
     run.first_not_converged_time = time;
     const Entry& e = entries[i];
     const std::string integ = e.integrator_id.empty() ? settings.integrator : e.integrator_id;
+    char residual[32];
+    std::snprintf(residual, sizeof(residual), "%.3g", r.max_residual);
     Warn("simulator " + e.Describe() + ": integrator " + integ + " did not converge at step " +
-         std::to_string(step) + " (t = " + sdk::FormatValue(time) + " s): residual " +
-         sdk::FormatValue(r.max_residual) + " after " + std::to_string(r.newton_iterations) +
-         " Newton iterations, tolerance " + sdk::FormatValue(r.tolerance) +
+         std::to_string(step) + " (t = " + sdk::FormatValue(time) + " s): residual " + residual +
+         " after " + std::to_string(r.newton_iterations) + " Newton iteration" +
+         (r.newton_iterations == 1 ? "" : "s") + ", tolerance " + sdk::FormatValue(r.tolerance) +
          "; the step kept the last iterate\nhint: raise newton_iterations (now " +
          std::to_string(r.max_iterations) + "), loosen tolerance or lower dt (now " +
          sdk::FormatValue(settings.dt) + " s); this is logged once per simulator, "
