@@ -19,8 +19,11 @@ class CHOREO_SDK_API Integrator : public Object {
   virtual bool Symplectic() const { return false; }
 
   /// Advances `state` of `sim` by `dt` with the held `commands`. Called from worker threads.
-  /// Returns an error only for conditions the user must fix (a system too large to
-  /// finite-difference); numerical trouble shows up in the state and is caught by the world.
+  /// Calls sim.FilterVelocity where the method's velocity update ends (simulators such as the
+  /// spring-mesh snake rely on it for directional friction). Returns an error only for
+  /// conditions the user must fix (a system too large to finite-difference); numerical trouble
+  /// goes into `ctx.report` when it is set (StepReport: a solve that did not converge) or shows
+  /// up in the state, where the world's guard catches it.
   virtual Status Advance(const StepContext& ctx, Simulator& sim, StateView state,
                          std::span<const double> commands, double dt) = 0;
 };
