@@ -27,15 +27,19 @@ function(choreo_skipped_test name reason)
 endfunction()
 
 # choreo_skipped_gtests(PREFIX FILE MACRO REASON): a Skipped case (choreo_skipped_test) for each
-# TEST/TEST_F/TEST_P of the gtest source FILE, named PREFIX<Suite>.<Name> as gtest_discover_tests
-# would name it (TEST_P: without the instantiation and parameter parts). With MACRO, only the
-# tests between `#ifdef MACRO` and its `#else`/`#endif` count; with MACRO "" the whole file.
+# TEST/TEST_F of the gtest source FILE, named PREFIX<Suite>.<Name> as gtest_discover_tests would
+# name it; a TEST_P becomes PREFIX<Instantiation>/<Suite>.<Name> (the parameter part, known only
+# when built, is left off). With MACRO, only the tests between `#ifdef MACRO` and its
+# `#else`/`#endif` count; with MACRO "" the whole file.
 function(choreo_skipped_gtests prefix file macro reason)
-  file(STRINGS ${file} lines REGEX "^(#if|#else|#elif|#endif|TEST)")
+  file(STRINGS ${file} lines REGEX "^(#if|#else|#elif|#endif|TEST|INSTANTIATE_TEST_SUITE_P)")
   set(depth 0)
   if(macro STREQUAL "")
     set(depth 1)
   endif()
+  set(plain "")
+  set(parameterized "")
+  set(instantiations "")
   foreach(line IN LISTS lines)
     if(depth EQUAL 0)
       if(line MATCHES "^#ifdef ${macro}( |$)" OR line MATCHES "^#if defined\\(${macro}\\)")
@@ -47,9 +51,24 @@ function(choreo_skipped_gtests prefix file macro reason)
       math(EXPR depth "${depth} - 1")
     elseif(line MATCHES "^#(else|elif)" AND depth EQUAL 1 AND NOT macro STREQUAL "")
       set(depth 0)
-    elseif(line MATCHES "^TEST(_F|_P)?\\(([A-Za-z0-9_]+), *([A-Za-z0-9_]+)\\)")
-      choreo_skipped_test(${prefix}${CMAKE_MATCH_2}.${CMAKE_MATCH_3} "${reason}")
+    elseif(line MATCHES "^TEST(_F)?\\(([A-Za-z0-9_]+), *([A-Za-z0-9_]+)\\)")
+      list(APPEND plain ${CMAKE_MATCH_2}.${CMAKE_MATCH_3})
+    elseif(line MATCHES "^TEST_P\\(([A-Za-z0-9_]+), *([A-Za-z0-9_]+)\\)")
+      list(APPEND parameterized ${CMAKE_MATCH_1}.${CMAKE_MATCH_2})
+    elseif(line MATCHES "^INSTANTIATE_TEST_SUITE_P\\(([A-Za-z0-9_]+), *([A-Za-z0-9_]+)")
+      list(APPEND instantiations ${CMAKE_MATCH_2}/${CMAKE_MATCH_1})
     endif()
+  endforeach()
+  foreach(test IN LISTS plain)
+    choreo_skipped_test(${prefix}${test} "${reason}")
+  endforeach()
+  foreach(test IN LISTS parameterized)
+    string(REGEX REPLACE "\\..*" "" suite ${test})
+    foreach(inst IN LISTS instantiations)
+      if(inst MATCHES "^${suite}/(.*)$")
+        choreo_skipped_test(${prefix}${CMAKE_MATCH_1}/${test} "${reason}")
+      endif()
+    endforeach()
   endforeach()
 endfunction()
 
