@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "choreo/sdk/dynamics.h"
 #include "choreo/sdk/kinematics.h"
 
 namespace choreo::articulated {
@@ -79,13 +80,14 @@ void ArticulatedCharacter::FitToStep(double dt) {
   if (!(dt > 0.0)) return;
   // fitted at the start pose (StableStiffness, StableDamping)
   int lowered = 0, damping_lowered = 0;
-  const std::vector<double> inertia = dyn_.EffectiveInertias(q0_.data());
+  const Eigen::VectorXd inertia = sdk::EffectiveInertias(model_, q0_.data());
   for (size_t i = 0; i < nv; ++i) {
-    const double k = std::min(limit_k_[i], StableStiffness(inertia[i], dt));
-    const double c = std::min(limit_c_[i], StableDamping(inertia[i], dt));
+    const double I = inertia[static_cast<Eigen::Index>(i)];
+    const double k = std::min(limit_k_[i], sdk::StableStiffness(I, dt));
+    const double c = std::min(limit_c_[i], sdk::StableDamping(I, dt));
     lowered += limited[i] && (k < limit_k_[i] || c < limit_c_[i]) ? 1 : 0;
     limit_k_[i] = k, limit_c_[i] = c;
-    const double d = std::min(damping_[i], StableDamping(inertia[i], dt));
+    const double d = std::min(damping_[i], sdk::StableDamping(I, dt));
     damping_lowered += d < damping_[i] ? 1 : 0;
     damping_[i] = d;
   }
@@ -97,8 +99,8 @@ void ArticulatedCharacter::FitToStep(double dt) {
     const sdk::ContactPoint& cp = model_.contacts[c];
     // the body's contact points push in parallel, so each gets its share of the mass
     const double m = masses[c] / per_body[static_cast<size_t>(cp.body)];
-    const double k = std::min(contact_k_[c], StableStiffness(m, dt));
-    const double d = std::min(contact_c_[c], StableDamping(m, dt));
+    const double k = std::min(contact_k_[c], sdk::StableStiffness(m, dt));
+    const double d = std::min(contact_c_[c], sdk::StableDamping(m, dt));
     contacts_lowered += (k < contact_k_[c] || d < contact_c_[c]) ? 1 : 0;
     contact_k_[c] = k, contact_c_[c] = d;
   }
@@ -389,8 +391,7 @@ void ArticulatedCharacter::DescribeInterface(sdk::Interface& out) {
                         false});
   out.probes.push_back({"mass_matrix", "Joint-space mass matrix H(q) (nv × nv), composite rigid body.",
                         [this](sdk::ConstStateView s, sdk::ProbeValue& v) {
-                          Eigen::MatrixXd H;
-                          dyn_.MassMatrix(s.q.data(), H);
+                          const Eigen::MatrixXd H = sdk::MassMatrix(model_, s.q.data());
                           v.data.resize(static_cast<size_t>(H.size()));
                           Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
                               v.data.data(), H.rows(), H.cols()) = H;

@@ -70,7 +70,7 @@ class ArticulatedCharacter final : public sdk::Simulator, public sdk::CharacterA
   };
   void RefreshPlanes();
   /// Lowers contact and limit springs to what an explicit step of dt carries (see
-  /// Dynamics::EffectiveInertias); dt = 0 leaves them as set.
+  /// sdk::EffectiveInertias); dt = 0 leaves them as set.
   void FitToStep(double dt);
   void JointForces(sdk::ConstStateView state, std::span<const double> commands, double* tau) const;
   void ContactForces(sdk::ConstStateView state, DynamicsWorkspace& ws) const;

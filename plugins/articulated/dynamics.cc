@@ -1,7 +1,5 @@
-// ABA, CRBA and RNEA over the expanded links (see dynamics.h).
+// ABA over the expanded links (see dynamics.h).
 #include "dynamics.h"
-
-#include "choreo/sdk/kinematics.h"
 
 #include <cmath>
 
@@ -9,17 +7,14 @@
 #include <Eigen/Geometry>
 #include <Eigen/LU>
 
+#include "choreo/sdk/dynamics.h"
+#include "choreo/sdk/kinematics.h"
+
 namespace choreo::articulated {
 
 namespace {
 
 using sdk::JointType;
-
-Eigen::Matrix3d Skew(const Eigen::Vector3d& x) {
-  Eigen::Matrix3d m;
-  m << 0.0, -x.z(), x.y(), x.z(), 0.0, -x.x(), -x.y(), x.x(), 0.0;
-  return m;
-}
 
 // Spatial transforms between a parent frame and a link whose axes are R and origin r in the
 // parent frame, written with 3×3 blocks (the 6×6 Plücker matrix X = [Rᵀ 0; −Rᵀ[r]× Rᵀ] costs
@@ -120,34 +115,6 @@ void AddInertiaToParent(const LinkTransform& T, const Matrix6& I, Matrix6& out) 
   out.bottomRightCorner<3, 3>() += M;
 }
 
-// v ×m w (motion cross product)
-Vector6 CrossMotion(const Vector6& v, const Vector6& w) {
-  Vector6 out;
-  const Eigen::Vector3d om = v.head<3>(), vo = v.tail<3>();
-  out.head<3>() = om.cross(w.head<3>());
-  out.tail<3>() = om.cross(w.tail<3>()) + vo.cross(w.head<3>());
-  return out;
-}
-
-// v ×f f (force cross product)
-Vector6 CrossForce(const Vector6& v, const Vector6& f) {
-  Vector6 out;
-  const Eigen::Vector3d om = v.head<3>(), vo = v.tail<3>();
-  out.head<3>() = om.cross(f.head<3>()) + vo.cross(f.tail<3>());
-  out.tail<3>() = om.cross(f.tail<3>());
-  return out;
-}
-
-Matrix6 SpatialInertia(double m, const Eigen::Vector3d& c, const Eigen::Matrix3d& Ic) {
-  Matrix6 I;
-  const Eigen::Matrix3d C = Skew(c);
-  I.topLeftCorner<3, 3>() = Ic + m * C * C.transpose();
-  I.topRightCorner<3, 3>() = m * C;
-  I.bottomLeftCorner<3, 3>() = m * C.transpose();
-  I.bottomRightCorner<3, 3>() = m * Eigen::Matrix3d::Identity();
-  return I;
-}
-
 // the motion subspace of a link kind, padded to three columns with zeros
 Eigen::Matrix<double, 6, 3> MakeSubspace(const Dynamics::Link& l) {
   Eigen::Matrix<double, 6, 3> S = Eigen::Matrix<double, 6, 3>::Zero();
@@ -224,7 +191,7 @@ Dynamics::Dynamics(const sdk::CharacterModel& model) : nv_(model.nv) {
         break;
       }
     }
-    links_[static_cast<size_t>(last)].inertia = SpatialInertia(body.mass, body.com, body.inertia);
+    links_[static_cast<size_t>(last)].inertia = sdk::SpatialInertia(body.mass, body.com, body.inertia);
     links_[static_cast<size_t>(last)].body = static_cast<int>(b);
     body_link_[b] = last;
   }
@@ -322,7 +289,7 @@ void Dynamics::JointTransform(const Link& l, const double* q, Eigen::Matrix3d& R
       ws.p[i] = r;
       ws.v[i] = vJ;
     }
-    ws.c[i] = CrossMotion(ws.v[i], vJ);
+    ws.c[i] = sdk::MotionCross(ws.v[i], vJ);
     ws.f_ext[i].setZero();
   }
 }
@@ -333,7 +300,7 @@ void Dynamics::JointTransform(const Link& l, const double* q, Eigen::Matrix3d& R
   for (size_t i = 0; i < n; ++i) {
     const Link& l = links_[i];
     ws.IA[i] = l.inertia;
-    ws.pA[i] = CrossForce(ws.v[i], l.inertia * ws.v[i]) - ws.f_ext[i];
+    ws.pA[i] = sdk::ForceCross(ws.v[i], l.inertia * ws.v[i]) - ws.f_ext[i];
   }
   for (size_t ii = n; ii-- > 0;) {
     const Link& l = links_[ii];
@@ -414,92 +381,13 @@ void Dynamics::JointTransform(const Link& l, const double* q, Eigen::Matrix3d& R
   }
 }
 
-void Dynamics::MassMatrix(const double* q, Eigen::MatrixXd& H) const {
-  DynamicsWorkspace ws;
-  std::vector<double> zero(static_cast<size_t>(nv_), 0.0);
-  Kinematics(q, zero.data(), ws);
-  const size_t n = links_.size();
-  std::vector<Matrix6> Ic(n);
-  for (size_t i = 0; i < n; ++i) Ic[i] = links_[i].inertia;
-  for (size_t i = n; i-- > 0;) {
-    if (links_[i].parent >= 0) {
-      AddInertiaToParent(ws.T[i], Ic[i], Ic[static_cast<size_t>(links_[i].parent)]);
-    }
-  }
-  H.setZero(nv_, nv_);
-  for (size_t i = 0; i < n; ++i) {
-    const Link& li = links_[i];
-    if (li.ndof == 0) continue;
-    const Eigen::Matrix<double, 6, 3> Si = li.S;
-    Eigen::Matrix<double, 6, 3> F = Ic[i] * Si;
-    H.block(li.v, li.v, li.ndof, li.ndof) = (Si.transpose() * F).topLeftCorner(li.ndof, li.ndof);
-    for (int k = 0; k < li.ndof; ++k) H(li.v + k, li.v + k) += armature_[static_cast<size_t>(li.v + k)];
-    size_t j = i;
-    while (links_[j].parent >= 0) {
-      for (int k = 0; k < li.ndof; ++k) F.col(k) = ForceToParent(ws.T[j], F.col(k));
-      j = static_cast<size_t>(links_[j].parent);
-      const Link& lj = links_[j];
-      if (lj.ndof == 0) continue;
-      const Eigen::Matrix<double, 6, 3> Sj = lj.S;
-      const Eigen::Matrix3d block = F.transpose() * Sj;  // rows: i's dofs, columns: j's
-      H.block(li.v, lj.v, li.ndof, lj.ndof) = block.topLeftCorner(li.ndof, lj.ndof);
-      H.block(lj.v, li.v, lj.ndof, li.ndof) = block.topLeftCorner(li.ndof, lj.ndof).transpose();
-    }
-  }
-}
-
-void Dynamics::InverseDynamics(const double* q, const double* v, const double* qdd,
-                               const Eigen::Vector3d& gravity, DynamicsWorkspace& ws,
-                               double* tau) const {
-  // keep the caller's external forces across the kinematics pass (which clears them)
-  const std::vector<Vector6> f_ext = ws.f_ext.size() == links_.size() ? ws.f_ext
-                                                                      : std::vector<Vector6>();
-  Kinematics(q, v, ws);
-  if (!f_ext.empty()) ws.f_ext = f_ext;
-  const size_t n = links_.size();
-  std::vector<Vector6> f(n);
-  Vector6 a_base = Vector6::Zero();
-  a_base.tail<3>() = -gravity;
-  for (size_t i = 0; i < n; ++i) {
-    const Link& l = links_[i];
-    const Vector6 a_parent = l.parent >= 0 ? ws.a[static_cast<size_t>(l.parent)] : a_base;
-    Vector6 a = MotionToLink(ws.T[i], a_parent) + ws.c[i];
-    if (l.ndof > 0) {
-      Eigen::Vector3d x = Eigen::Vector3d::Zero();
-      for (int k = 0; k < l.ndof; ++k) x[k] = qdd[l.v + k];
-      a += l.S * x;
-    }
-    ws.a[i] = a;
-    f[i] = l.inertia * a + CrossForce(ws.v[i], l.inertia * ws.v[i]) - ws.f_ext[i];
-  }
-  for (size_t i = n; i-- > 0;) {
-    const Link& l = links_[i];
-    if (l.ndof > 0) {
-      const Eigen::Vector3d t = l.S.transpose() * f[i];
-      for (int k = 0; k < l.ndof; ++k) {
-        tau[l.v + k] = t[k] + armature_[static_cast<size_t>(l.v + k)] * qdd[l.v + k];
-      }
-    }
-    if (l.parent >= 0) f[static_cast<size_t>(l.parent)] += ForceToParent(ws.T[i], f[i]);
-  }
-}
-
-std::vector<double> Dynamics::EffectiveInertias(const double* q) const {
-  Eigen::MatrixXd H;
-  MassMatrix(q, H);
-  const Eigen::MatrixXd Hinv = H.ldlt().solve(Eigen::MatrixXd::Identity(nv_, nv_));
-  std::vector<double> out(static_cast<size_t>(nv_));
-  for (int i = 0; i < nv_; ++i) out[static_cast<size_t>(i)] = 1.0 / Hinv(i, i);
-  return out;
-}
-
 std::vector<double> Dynamics::EffectiveMasses(const sdk::CharacterModel& model, const double* q,
                                               const Eigen::Vector3d& n) const {
+  sdk::DynamicsWorkspace<double> ws;
   Eigen::MatrixXd H;
-  MassMatrix(q, H);
+  sdk::MassMatrix(model, q, ws, H);
   const Eigen::LDLT<Eigen::MatrixXd> ldlt = H.ldlt();
-  sdk::Kinematics<double> kin;
-  sdk::ForwardKinematics(model, q, kin);
+  const sdk::Kinematics<double>& kin = ws.kin;  // at q, from MassMatrix
   std::vector<double> out;
   Eigen::Matrix<double, 3, Eigen::Dynamic> J;
   for (const sdk::ContactPoint& c : model.contacts) {

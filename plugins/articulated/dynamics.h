@@ -1,6 +1,7 @@
-// Rigid-body dynamics in reduced coordinates (Featherstone, "Rigid Body Dynamics Algorithms",
-// 2008): the articulated-body algorithm for forward dynamics, the composite-rigid-body algorithm
-// for the joint-space mass matrix and recursive Newton-Euler for inverse dynamics.
+// Forward dynamics in reduced coordinates: the articulated-body algorithm (Featherstone, "Rigid
+// Body Dynamics Algorithms", 2008, chapter 7), with fast paths for the common joints. The mass
+// matrix, inverse dynamics, effective inertias and stability bounds of any character are the
+// SDK's (choreo/sdk/dynamics.h); the tests check this ABA against them.
 //
 // The character's joints are expanded into links with constant motion subspaces, so no joint
 // needs a velocity-product term of its own:
@@ -21,12 +22,6 @@ namespace choreo::articulated {
 
 using Vector6 = Eigen::Matrix<double, 6, 1>;
 using Matrix6 = Eigen::Matrix<double, 6, 6>;
-
-/// The largest spring (stiffness) and damper an explicit step of dt carries on an inertia I:
-/// k·dt² ≤ I/4 keeps ω·dt ≤ 1/2, c·dt ≤ I/2 keeps the damper stable. Contacts, joint limits,
-/// joint damping and the PD controller are all fitted with these.
-inline double StableStiffness(double inertia, double dt) { return 0.25 * inertia / (dt * dt); }
-inline double StableDamping(double inertia, double dt) { return 0.5 * inertia / dt; }
 
 /// A spatial force applied to a link, in that link's coordinates.
 struct LinkForce {
@@ -91,13 +86,6 @@ class Dynamics {
   /// ws.f_ext (link coordinates); call Kinematics first. Joint armature adds to the D blocks.
   void ForwardDynamics(const double* tau, const Eigen::Vector3d& gravity, DynamicsWorkspace& ws,
                        double* qdd) const;
-  /// Joint-space mass matrix H(q) (nv × nv), composite-rigid-body algorithm, armature included.
-  void MassMatrix(const double* q, Eigen::MatrixXd& H) const;
-  /// Inverse dynamics tau = H qdd + C(q, v) − J^T f_ext, recursive Newton-Euler; f_ext as in
-  /// ws.f_ext (Kinematics is called inside).
-  void InverseDynamics(const double* q, const double* v, const double* qdd,
-                       const Eigen::Vector3d& gravity, DynamicsWorkspace& ws, double* tau) const;
-
   /// World velocity of a point fixed in a link (local coordinates), after Kinematics.
   Eigen::Vector3d PointVelocity(const DynamicsWorkspace& ws, int link,
                                 const Eigen::Vector3d& local) const;
@@ -107,10 +95,6 @@ class Dynamics {
 
   void Resize(DynamicsWorkspace& ws) const;
 
-  /// The inertia a force at each velocity meets when every other joint is free: 1/(H⁻¹)_ii at q.
-  /// An explicit step of dt stays stable for a spring k and damper c on velocity i while
-  /// k·dt² ≲ I_i and c·dt ≲ I_i; the PD controller, joint limits and contacts keep inside that.
-  std::vector<double> EffectiveInertias(const double* q) const;
   /// The mass a force along the world direction `n` meets at each contact point of `model` (the
   /// model this was built from): 1/(nᵀ J H⁻¹ Jᵀ n).
   std::vector<double> EffectiveMasses(const sdk::CharacterModel& model, const double* q,

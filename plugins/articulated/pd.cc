@@ -5,7 +5,7 @@
 #include <cmath>
 #include <string>
 
-#include "dynamics.h"
+#include "choreo/sdk/dynamics.h"
 
 namespace choreo::articulated {
 
@@ -51,7 +51,7 @@ void PdController::ComputeGains() {
   // (forearm twist, wrists) would otherwise blow up at uniform gains.
   const size_t nv = static_cast<size_t>(model_->nv);
   const Eigen::VectorXd q0 = model_->NeutralQ();
-  const std::vector<double> inertia = Dynamics(*model_).EffectiveInertias(q0.data());
+  const Eigen::VectorXd inertia = sdk::EffectiveInertias(*model_, q0.data());
   const double dt = host_ ? host_->TimeStep() : 0.0;
   kp_eff_.assign(nv, 0.0);
   kd_eff_.assign(nv, 0.0);
@@ -60,7 +60,8 @@ void PdController::ComputeGains() {
     double kp = kp_list_.empty() ? kp_ : kp_list_[i];
     double kd = kd_list_.empty() ? kd_ : kd_list_[i];
     if (dt > 0.0 && !unactuated_[i]) {
-      const double kp_max = StableStiffness(inertia[i], dt), kd_max = StableDamping(inertia[i], dt);
+      const double I = inertia[static_cast<Eigen::Index>(i)];
+      const double kp_max = sdk::StableStiffness(I, dt), kd_max = sdk::StableDamping(I, dt);
       if (kp > kp_max || kd > kd_max) ++clamped;
       kp = std::min(kp, kp_max);
       kd = std::min(kd, kd_max);

@@ -8,6 +8,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "choreo/sdk/host.h"
+#include "choreo/sdk/manifold.h"
 
 namespace choreo::sdk {
 
@@ -63,43 +64,6 @@ bool HasQuaternion(JointType t) { return t == JointType::kBall || t == JointType
 
 // offset of the quaternion inside a joint's coordinates
 int QuaternionOffset(JointType t) { return t == JointType::kFree ? 3 : 0; }
-
-// q ← q ⊗ exp(ω dt / 2) for a child-frame angular velocity ω, renormalised
-void RotateQuaternion(double* q, const double* w, double dt) {
-  const double wx = w[0] * dt, wy = w[1] * dt, wz = w[2] * dt;
-  const double angle = std::sqrt(wx * wx + wy * wy + wz * wz);
-  double c, s;  // exp(θ/2 · n) = (cos θ/2, sin θ/2 · n)
-  if (angle < 1e-8) {
-    c = 1.0 - angle * angle / 8.0;
-    s = 0.5 - angle * angle / 48.0;  // sin(θ/2)/θ
-  } else {
-    c = std::cos(0.5 * angle);
-    s = std::sin(0.5 * angle) / angle;
-  }
-  const double dw = c, dx = s * wx, dy = s * wy, dz = s * wz;
-  const double a = q[0], b = q[1], cc = q[2], d = q[3];
-  double r[4] = {a * dw - b * dx - cc * dy - d * dz, a * dx + b * dw + cc * dz - d * dy,
-                 a * dy - b * dz + cc * dw + d * dx, a * dz + b * dy - cc * dx + d * dw};
-  const double n = std::sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2] + r[3] * r[3]);
-  for (int k = 0; k < 4; ++k) q[k] = r[k] / n;
-}
-
-// ω dt such that q1 = q0 ⊗ exp(ω dt / 2) (the shorter way round)
-void QuaternionLog(const double* q0, const double* q1, double* out) {
-  // d = conj(q0) ⊗ q1
-  const double a = q0[0], b = -q0[1], c = -q0[2], e = -q0[3];
-  double d[4] = {a * q1[0] - b * q1[1] - c * q1[2] - e * q1[3],
-                 a * q1[1] + b * q1[0] + c * q1[3] - e * q1[2],
-                 a * q1[2] - b * q1[3] + c * q1[0] + e * q1[1],
-                 a * q1[3] + b * q1[2] - c * q1[1] + e * q1[0]};
-  if (d[0] < 0.0) {
-    for (double& x : d) x = -x;
-  }
-  const double s = std::sqrt(d[1] * d[1] + d[2] * d[2] + d[3] * d[3]);
-  const double angle = 2.0 * std::atan2(s, d[0]);
-  const double k = s < 1e-12 ? 2.0 : angle / s;
-  for (int i = 0; i < 3; ++i) out[i] = k * d[i + 1];
-}
 
 }  // namespace
 
@@ -316,37 +280,17 @@ Eigen::VectorXd CharacterModel::NeutralQ() const {
   return q;
 }
 
+// the double instantiations of manifold.h
+template void Integrate<double>(const CharacterModel&, double*, const double*, double);
+template void Difference<double>(const CharacterModel&, const double*, const double*, double,
+                                 double*);
+
 void CharacterModel::Integrate(double* q, const double* v, double dt) const {
-  for (size_t b = 0; b < bodies.size(); ++b) {
-    const JointType t = bodies[b].joint.type;
-    double* qb = q + q_index[b];
-    const double* vb = v + v_index[b];
-    if (t == JointType::kBall) {
-      RotateQuaternion(qb, vb, dt);
-    } else if (t == JointType::kFree) {
-      for (int k = 0; k < 3; ++k) qb[k] += vb[k] * dt;
-      RotateQuaternion(qb + 3, vb + 3, dt);
-    } else {
-      for (int k = 0; k < JointNv(t); ++k) qb[k] += vb[k] * dt;
-    }
-  }
+  sdk::Integrate(*this, q, v, dt);
 }
 
 void CharacterModel::Difference(const double* q0, const double* q1, double dt, double* v) const {
-  for (size_t b = 0; b < bodies.size(); ++b) {
-    const JointType t = bodies[b].joint.type;
-    const int iq = q_index[b], iv = v_index[b];
-    if (t == JointType::kBall) {
-      QuaternionLog(q0 + iq, q1 + iq, v + iv);
-      for (int k = 0; k < 3; ++k) v[iv + k] /= dt;
-    } else if (t == JointType::kFree) {
-      for (int k = 0; k < 3; ++k) v[iv + k] = (q1[iq + k] - q0[iq + k]) / dt;
-      QuaternionLog(q0 + iq + 3, q1 + iq + 3, v + iv + 3);
-      for (int k = 3; k < 6; ++k) v[iv + k] /= dt;
-    } else {
-      for (int k = 0; k < JointNv(t); ++k) v[iv + k] = (q1[iq + k] - q0[iq + k]) / dt;
-    }
-  }
+  sdk::Difference(*this, q0, q1, dt, v);
 }
 
 void CharacterModel::NormalizeQuaternions(double* q) const {

@@ -24,7 +24,9 @@ add_executable(choreo_unit_tests
   sdk/character_test.cc
   sdk/bvh_export_test.cc
   sdk/bvh_test.cc
+  sdk/dynamics_test.cc
   sdk/kinematics_test.cc
+  sdk/manifold_test.cc
   sdk/params_test.cc)
 target_link_libraries(choreo_unit_tests PRIVATE choreo::core choreo_conformance choreo_flags
   GTest::gtest_main GTest::gmock)
@@ -44,7 +46,7 @@ if(CHOREO_WITH_MUJOCO)
     CHOREO_MUJOCO_MODEL_DIR="/usr/share/mujoco/model")
 endif()
 if(CHOREO_WITH_CERES)
-  # kinematics instantiated with ceres::Jet (header-only use)
+  # kinematics, dynamics and the manifold instantiated with ceres::Jet (header-only use)
   target_link_libraries(choreo_unit_tests PRIVATE Ceres::ceres)
   target_compile_definitions(choreo_unit_tests PRIVATE CHOREO_HAVE_CERES=1)
 endif()

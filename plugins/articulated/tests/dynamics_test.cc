@@ -1,11 +1,13 @@
-// The articulated-body algorithm against the mass matrix and inverse dynamics, and the mass
-// matrix against the kinetic energy the SDK's kinematics compute independently.
+// The plugin's articulated-body algorithm against the SDK's mass matrix and inverse dynamics
+// (choreo/sdk/dynamics.h, an independent world-frame implementation), and the SDK's mass matrix
+// against the plugin's kinetic energy.
 #include <gtest/gtest.h>
 
 #include <random>
 
 #include "../character.h"
 #include "../dynamics.h"
+#include "choreo/sdk/dynamics.h"
 #include "choreo/sdk/kinematics.h"
 
 namespace choreo::articulated {
@@ -83,36 +85,31 @@ TEST_P(DynamicsTest, AbaAgreesWithMassMatrixAndInverseDynamics) {
 
     DynamicsWorkspace ws;
     dyn.Kinematics(q.data(), v.data(), ws);
-    // an external force on two links exercises f_ext in both algorithms
-    dyn.AddWorldForce(ws, dyn.BodyLink(5), Eigen::Vector3d(0.1, 0.2, 0.3), Eigen::Vector3d(3.0, -2.0, 5.0));
-    dyn.AddWorldForce(ws, dyn.BodyLink(0), Eigen::Vector3d(-0.1, 0.0, 0.3), Eigen::Vector3d(0.0, 1.0, 0.0));
-    const std::vector<Vector6> f_ext = ws.f_ext;
+    // an external force on two bodies exercises f_ext in both algorithms
+    const std::vector<sdk::ExternalForce<double>> f_ext = {
+        {5, Eigen::Vector3d(0.1, 0.2, 0.3), Eigen::Vector3d(3.0, -2.0, 5.0), Eigen::Vector3d::Zero()},
+        {0, Eigen::Vector3d(-0.1, 0.0, 0.3), Eigen::Vector3d(0.0, 1.0, 0.0), Eigen::Vector3d::Zero()}};
+    for (const auto& f : f_ext) dyn.AddWorldForce(ws, dyn.BodyLink(f.body), f.point, f.force);
     Eigen::VectorXd qdd(nv);
     dyn.ForwardDynamics(tau.data(), g, ws, qdd.data());
 
     // H qdd + C = tau, where C = ID(q, v, 0) carries gravity, velocity products and f_ext
-    Eigen::MatrixXd H;
-    dyn.MassMatrix(q.data(), H);
-    Eigen::VectorXd C(nv), zero = Eigen::VectorXd::Zero(nv), tau_id(nv);
-    ws.f_ext = f_ext;
-    dyn.InverseDynamics(q.data(), v.data(), zero.data(), g, ws, C.data());
+    const Eigen::MatrixXd H = sdk::MassMatrix(m, q.data());
+    const Eigen::VectorXd C = sdk::InverseDynamics(m, q.data(), v.data(), nullptr, g, f_ext);
     const Eigen::VectorXd qdd_crba = H.ldlt().solve(tau - C);
     EXPECT_LT((qdd - qdd_crba).norm(), 1e-9 * std::max(1.0, qdd.norm())) << "seed " << seed;
-    ws.f_ext = f_ext;
-    dyn.InverseDynamics(q.data(), v.data(), qdd.data(), g, ws, tau_id.data());
+    const Eigen::VectorXd tau_id = sdk::InverseDynamics(m, q.data(), v.data(), qdd.data(), g, f_ext);
     EXPECT_LT((tau_id - tau).norm(), 1e-9 * std::max(1.0, tau.norm())) << "seed " << seed;
   }
 }
 
-TEST_P(DynamicsTest, MassMatrixGivesTheKineticEnergyOfTheKinematics) {
+TEST_P(DynamicsTest, MassMatrixGivesTheKineticEnergyOfTheSimulator) {
   for (uint32_t seed = 1; seed <= 5; ++seed) {
     const CharacterModel m = MixedModel(seed, GetParam());
-    const Dynamics dyn(m);
     std::mt19937 rng(seed * 31);
     std::vector<double> q, v;
     RandomState(m, rng, q, v);
-    Eigen::MatrixXd H;
-    dyn.MassMatrix(q.data(), H);
+    const Eigen::MatrixXd H = sdk::MassMatrix(m, q.data());
     EXPECT_LT((H - H.transpose()).norm(), 1e-12 * H.norm());
     EXPECT_GT(H.ldlt().vectorD().minCoeff(), 0.0);
     const Eigen::Map<const Eigen::VectorXd> vv(v.data(), m.nv);
@@ -152,11 +149,10 @@ TEST(DynamicsTest, CoordinateAxisHingesTakeTheFastPathAndAgree) {
   const Eigen::Vector3d g(0.0, 0.0, -9.81);
   DynamicsWorkspace ws;
   dyn.Kinematics(q.data(), v.data(), ws);
-  Eigen::VectorXd qdd(m.nv), C(m.nv), zero = Eigen::VectorXd::Zero(m.nv);
+  Eigen::VectorXd qdd(m.nv);
   dyn.ForwardDynamics(tau.data(), g, ws, qdd.data());
-  Eigen::MatrixXd H;
-  dyn.MassMatrix(q.data(), H);
-  dyn.InverseDynamics(q.data(), v.data(), zero.data(), g, ws, C.data());
+  const Eigen::MatrixXd H = sdk::MassMatrix(m, q.data());
+  const Eigen::VectorXd C = sdk::BiasForces(m, q.data(), v.data(), g);
   EXPECT_LT((qdd - H.ldlt().solve(tau - C)).norm(), 1e-9 * std::max(1.0, qdd.norm()));
 }
 
