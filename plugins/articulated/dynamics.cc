@@ -191,7 +191,8 @@ Dynamics::Dynamics(const sdk::CharacterModel& model) : nv_(model.nv) {
         break;
       }
     }
-    links_[static_cast<size_t>(last)].inertia = sdk::SpatialInertia(body.mass, body.com, body.inertia);
+    links_[static_cast<size_t>(last)].inertia =
+        sdk::SpatialInertia(body.mass, body.com, body.inertia);
     links_[static_cast<size_t>(last)].body = static_cast<int>(b);
     body_link_[b] = last;
   }

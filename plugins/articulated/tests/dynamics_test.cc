@@ -86,9 +86,10 @@ TEST_P(DynamicsTest, AbaAgreesWithMassMatrixAndInverseDynamics) {
     DynamicsWorkspace ws;
     dyn.Kinematics(q.data(), v.data(), ws);
     // an external force on two bodies exercises f_ext in both algorithms
+    const Eigen::Vector3d no_torque = Eigen::Vector3d::Zero();
     const std::vector<sdk::ExternalForce<double>> f_ext = {
-        {5, Eigen::Vector3d(0.1, 0.2, 0.3), Eigen::Vector3d(3.0, -2.0, 5.0), Eigen::Vector3d::Zero()},
-        {0, Eigen::Vector3d(-0.1, 0.0, 0.3), Eigen::Vector3d(0.0, 1.0, 0.0), Eigen::Vector3d::Zero()}};
+        {5, Eigen::Vector3d(0.1, 0.2, 0.3), Eigen::Vector3d(3.0, -2.0, 5.0), no_torque},
+        {0, Eigen::Vector3d(-0.1, 0.0, 0.3), Eigen::Vector3d(0.0, 1.0, 0.0), no_torque}};
     for (const auto& f : f_ext) dyn.AddWorldForce(ws, dyn.BodyLink(f.body), f.point, f.force);
     Eigen::VectorXd qdd(nv);
     dyn.ForwardDynamics(tau.data(), g, ws, qdd.data());
@@ -98,7 +99,8 @@ TEST_P(DynamicsTest, AbaAgreesWithMassMatrixAndInverseDynamics) {
     const Eigen::VectorXd C = sdk::InverseDynamics(m, q.data(), v.data(), nullptr, g, f_ext);
     const Eigen::VectorXd qdd_crba = H.ldlt().solve(tau - C);
     EXPECT_LT((qdd - qdd_crba).norm(), 1e-9 * std::max(1.0, qdd.norm())) << "seed " << seed;
-    const Eigen::VectorXd tau_id = sdk::InverseDynamics(m, q.data(), v.data(), qdd.data(), g, f_ext);
+    const Eigen::VectorXd tau_id =
+        sdk::InverseDynamics(m, q.data(), v.data(), qdd.data(), g, f_ext);
     EXPECT_LT((tau_id - tau).norm(), 1e-9 * std::max(1.0, tau.norm())) << "seed " << seed;
   }
 }

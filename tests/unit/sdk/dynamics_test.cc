@@ -2,14 +2,14 @@
 // energy and the Newton-Euler equations of every body from the kinematics, the potential energy
 // by finite differences through Integrate, the momenta of kinematics.h, a hinge's inertia about
 // its axis; and ceres::Jet derivatives of inverse dynamics against finite differences.
+#include "choreo/sdk/dynamics.h"
+
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
 #include <random>
 
-#include <Eigen/Eigenvalues>
-
 #include "choreo/sdk/character.h"
-#include "choreo/sdk/dynamics.h"
 #include "choreo/sdk/kinematics.h"
 #include "test_characters.h"
 
@@ -113,7 +113,8 @@ TEST_P(DynamicsTest, InverseDynamicsMatchesNewtonEulerOfEveryBodyFromTheKinemati
          Eigen::Vector3d(0.5, 0.0, -1.0)},
         {0, Eigen::Vector3d(-0.1, 0.0, 0.3), Eigen::Vector3d(0.0, 1.0, 0.0),
          Eigen::Vector3d::Zero()}};
-    const Eigen::VectorXd tau = InverseDynamics(m, s.q.data(), s.v.data(), qdd.data(), kGravity, ext);
+    const Eigen::VectorXd tau =
+        InverseDynamics(m, s.q.data(), s.v.data(), qdd.data(), kGravity, ext);
 
     // kinematics at t on q(t) = q ⊕ (t v + ½ t² q̈), v(t) = v + t q̈ (both good to O(t³))
     struct Sample {
@@ -163,13 +164,15 @@ TEST_P(DynamicsTest, InverseDynamicsMatchesNewtonEulerOfEveryBodyFromTheKinemati
       BodyJacobian(m, s0.kin, e.body, JB);
       expected -= Jc.transpose() * e.force + JB.topRows<3>().transpose() * e.torque;
     }
-    EXPECT_LT((tau - expected).norm(), 1e-7 * std::max(1.0, tau.norm()))
-        << "seed " << seed << "\n" << tau.transpose() << "\n" << expected.transpose();
+    EXPECT_LT((tau - expected).norm(), 1e-7 * std::max(1.0, tau.norm())) << "seed " << seed << "\n"
+                                                                         << tau.transpose() << "\n"
+                                                                         << expected.transpose();
 
     // and the pieces: H q̈ + bias = τ, bias at v = 0 is gravity alone
     const Eigen::Map<const Eigen::VectorXd> a(qdd.data(), m.nv);
     const Eigen::VectorXd bias = BiasForces(m, s.q.data(), s.v.data(), kGravity);
-    const Eigen::VectorXd tau_free = InverseDynamics(m, s.q.data(), s.v.data(), qdd.data(), kGravity);
+    const Eigen::VectorXd tau_free =
+        InverseDynamics(m, s.q.data(), s.v.data(), qdd.data(), kGravity);
     EXPECT_LT((MassMatrix(m, s.q.data()) * a + bias - tau_free).norm(),
               1e-12 * std::max(1.0, tau_free.norm()));
     const std::vector<double> zero(nv, 0.0);
@@ -191,7 +194,9 @@ TEST_P(DynamicsTest, GeneralizedGravityIsTheGradientOfThePotentialEnergy) {
       std::vector<double> e(static_cast<size_t>(m.nv), 0.0);
       e[static_cast<size_t>(i)] = 1.0;
       const double h = 1e-5;
-      const double fd = (PotentialEnergy(m, Step(m, s.q, e, h)) - PotentialEnergy(m, Step(m, s.q, e, -h))) / (2 * h);
+      const double fd =
+          (PotentialEnergy(m, Step(m, s.q, e, h)) - PotentialEnergy(m, Step(m, s.q, e, -h))) /
+          (2 * h);
       EXPECT_NEAR(g[static_cast<size_t>(i)], fd, 1e-7 * std::max(1.0, std::abs(fd)))
           << "seed " << seed << " velocity " << i;
     }
@@ -208,20 +213,26 @@ TEST_P(DynamicsTest, CentroidalMomentumMatrixGivesTheMomentaOfTheKinematics) {
     ASSERT_EQ(A.cols(), m.nv);
     const Vector6T<double> h = A * Eigen::Map<const Eigen::VectorXd>(s.v.data(), m.nv);
     const MomentumSummary expected = ComputeMomentum(m, s.q.data(), s.v.data());
-    EXPECT_LT((h.head<3>() - expected.linear).norm(), 1e-12 * std::max(1.0, expected.linear.norm()));
-    EXPECT_LT((h.tail<3>() - expected.angular).norm(), 1e-12 * std::max(1.0, expected.angular.norm()))
+    EXPECT_LT((h.head<3>() - expected.linear).norm(),
+              1e-12 * std::max(1.0, expected.linear.norm()));
+    EXPECT_LT((h.tail<3>() - expected.angular).norm(),
+              1e-12 * std::max(1.0, expected.angular.norm()))
         << h.tail<3>().transpose() << " vs " << expected.angular.transpose();
     EXPECT_EQ(CentroidalMomentumMatrix(m, s.q.data()), A);
   }
 }
 
 INSTANTIATE_TEST_SUITE_P(Roots, DynamicsTest,
-                         ::testing::Values(JointType::kFree, JointType::kFreeEuler, JointType::kFixed),
+                         ::testing::Values(JointType::kFree, JointType::kFreeEuler,
+                                           JointType::kFixed),
                          [](const auto& info) {
                            switch (info.param) {
-                             case JointType::kFree: return std::string("Free");
-                             case JointType::kFreeEuler: return std::string("FreeEuler");
-                             default: return std::string("Fixed");
+                             case JointType::kFree:
+                               return std::string("Free");
+                             case JointType::kFreeEuler:
+                               return std::string("FreeEuler");
+                             default:
+                               return std::string("Fixed");
                            }
                          });
 
@@ -270,7 +281,8 @@ TEST(DynamicsTest, PendulumInverseDynamicsMatchesTheTextbook) {
   const double tau = InverseDynamics(m, &theta, &omega, &alpha, kGravity)[0];
   const double I = 2e-3 + 2.0 * 0.25;
   EXPECT_NEAR(tau, I * alpha + 2.0 * 9.81 * 0.5 * std::sin(theta), 1e-12);
-  EXPECT_NEAR(GeneralizedGravity(m, &theta, kGravity)[0], 2.0 * 9.81 * 0.5 * std::sin(theta), 1e-12);
+  EXPECT_NEAR(GeneralizedGravity(m, &theta, kGravity)[0], 2.0 * 9.81 * 0.5 * std::sin(theta),
+              1e-12);
 }
 
 TEST(DynamicsTest, TheHumanIsConsistentAndTheWorkspaceFormsAgree) {
@@ -288,12 +300,14 @@ TEST(DynamicsTest, TheHumanIsConsistentAndTheWorkspaceFormsAgree) {
   BiasForces(m, s.q.data(), s.v.data(), kGravity, ws, bias.data());
   MatrixXT<double> H;
   MassMatrix(m, s.q.data(), ws, H);
-  const Eigen::Map<const Eigen::VectorXd> a(qdd.data(), m.nv), t(tau.data(), m.nv), c(bias.data(), m.nv);
+  const Eigen::Map<const Eigen::VectorXd> a(qdd.data(), m.nv), t(tau.data(), m.nv),
+      c(bias.data(), m.nv);
   EXPECT_LT((H * a + c - t).norm(), 1e-12 * t.norm());
   EXPECT_EQ(t, InverseDynamics(m, s.q.data(), s.v.data(), qdd.data(), kGravity));
   const Eigen::VectorXd inertia = EffectiveInertias(m, s.q.data());
   EXPECT_GT(inertia.minCoeff(), 0.0);
-  for (int i = 0; i < m.nv; ++i) EXPECT_LE(inertia[i], H(i, i) * (1.0 + 1e-12)) << i;  // 1/(H⁻¹)ᵢᵢ ≤ Hᵢᵢ
+  for (int i = 0; i < m.nv; ++i)
+    EXPECT_LE(inertia[i], H(i, i) * (1.0 + 1e-12)) << i;  // 1/(H⁻¹)ᵢᵢ ≤ Hᵢᵢ
 }
 
 #ifdef CHOREO_HAVE_CERES
@@ -307,8 +321,9 @@ TEST_P(DynamicsTest, JetDerivativesOfInverseDynamicsMatchFiniteDifferences) {
   const size_t nq = static_cast<size_t>(m.nq), nv = static_cast<size_t>(m.nv);
   const State s = Random(m, 12);
   const std::vector<double> qdd = RandomVector(m.nv, 13);
-  const std::vector<ExternalForce<double>> ext = {
-      {4, Eigen::Vector3d(0.1, 0.2, 0.3), Eigen::Vector3d(3.0, -2.0, 5.0), Eigen::Vector3d(0.5, 0.0, -1.0)}};
+  const std::vector<ExternalForce<double>> ext = {{4, Eigen::Vector3d(0.1, 0.2, 0.3),
+                                                   Eigen::Vector3d(3.0, -2.0, 5.0),
+                                                   Eigen::Vector3d(0.5, 0.0, -1.0)}};
   std::vector<ExternalForce<Jet>> ext_jet(1);
   ext_jet[0].body = 4;
   ext_jet[0].point = ext[0].point.cast<Jet>();
@@ -338,9 +353,10 @@ TEST_P(DynamicsTest, JetDerivativesOfInverseDynamicsMatchFiniteDifferences) {
         vp[c] += h;
         vm[c] -= h;
       }
-      const Eigen::VectorXd fd = (InverseDynamics(m, qp.data(), vp.data(), qdd.data(), kGravity, ext) -
-                                  InverseDynamics(m, qm.data(), vm.data(), qdd.data(), kGravity, ext)) /
-                                 (2 * h);
+      const Eigen::VectorXd fd =
+          (InverseDynamics(m, qp.data(), vp.data(), qdd.data(), kGravity, ext) -
+           InverseDynamics(m, qm.data(), vm.data(), qdd.data(), kGravity, ext)) /
+          (2 * h);
       for (int r = 0; r < m.nv; ++r) {
         EXPECT_NEAR(tj[r].a, tau[r], 1e-12 * std::max(1.0, std::abs(tau[r])));
         EXPECT_NEAR(tj[r].v[static_cast<int>(c)], fd[r], 1e-6 * std::max(1.0, std::abs(fd[r])))

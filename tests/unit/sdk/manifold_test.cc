@@ -1,13 +1,14 @@
 // The configuration manifold (manifold.h): Integrate and Difference are inverse on ball and free
 // joints up to large angles, treat q and −q as one pose, agree with CharacterModel's methods, and
 // carry ceres::Jet derivatives equal to finite differences (also at zero, where √ has none).
+#include "choreo/sdk/manifold.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
 
 #include "choreo/sdk/character.h"
-#include "choreo/sdk/manifold.h"
 #include "test_characters.h"
 
 #ifdef CHOREO_HAVE_CERES
@@ -61,7 +62,8 @@ TEST(ManifoldTest, IntegrateAndDifferenceAreInverseUpToLargeAngles) {
     std::vector<double> q1 = s.q, back(v.size());
     Integrate(m, q1.data(), v.data(), dt);
     Difference(m, s.q.data(), q1.data(), dt, back.data());
-    for (size_t i = 0; i < v.size(); ++i) EXPECT_NEAR(back[i], v[i], 1e-10) << "trial " << trial << " velocity " << i;
+    for (size_t i = 0; i < v.size(); ++i)
+      EXPECT_NEAR(back[i], v[i], 1e-10) << "trial " << trial << " velocity " << i;
     // the quaternions stay unit
     for (const int i0 : {3, 7}) {
       EXPECT_NEAR(Eigen::Map<const Eigen::Vector4d>(q1.data() + i0).norm(), 1.0, 1e-15);
@@ -87,11 +89,12 @@ TEST(ManifoldTest, DifferenceTakesTheShorterWayAndTreatsMinusQAsTheSamePose) {
   std::vector<double> q = s0.q;
   Integrate(m, q.data(), v.data(), 1.0);
   for (const int i0 : {3, 7}) {
-    const double dot = Eigen::Map<const Eigen::Vector4d>(q.data() + i0).dot(
-        Eigen::Map<const Eigen::Vector4d>(s1.q.data() + i0));
+    const double dot = Eigen::Map<const Eigen::Vector4d>(q.data() + i0)
+                           .dot(Eigen::Map<const Eigen::Vector4d>(s1.q.data() + i0));
     EXPECT_NEAR(std::abs(dot), 1.0, 1e-12);
   }
-  for (const int i : {0, 1, 2, 11}) EXPECT_NEAR(q[static_cast<size_t>(i)], s1.q[static_cast<size_t>(i)], 1e-14);
+  for (const int i : {0, 1, 2, 11})
+    EXPECT_NEAR(q[static_cast<size_t>(i)], s1.q[static_cast<size_t>(i)], 1e-14);
 }
 
 TEST(ManifoldTest, TheModelsMethodsAreTheDoubleInstantiation) {
@@ -129,7 +132,8 @@ TEST(ManifoldTest, JetDerivativesOfIntegrateAndDifferenceMatchFiniteDifferences)
     const std::vector<double> qp = Step(m, s.q, vp, dt), qm = Step(m, s.q, vm, dt);
     for (size_t r = 0; r < nq; ++r) {
       EXPECT_NEAR(q[r].a, q1[r], 1e-15);
-      EXPECT_NEAR(q[r].v[static_cast<int>(c)], (qp[r] - qm[r]) / (2 * h), 1e-7) << "row " << r << " column " << c;
+      EXPECT_NEAR(q[r].v[static_cast<int>(c)], (qp[r] - qm[r]) / (2 * h), 1e-7)
+          << "row " << r << " column " << c;
     }
   }
   // d(q1 ⊖ q0)/d(tangent of q1), with q1 ⊕ δ at δ = 0
@@ -155,7 +159,8 @@ TEST(ManifoldTest, JetDerivativesOfIntegrateAndDifferenceMatchFiniteDifferences)
         const double jet = out[r].v[static_cast<int>(c)];
         ASSERT_TRUE(std::isfinite(jet));
         EXPECT_NEAR(jet, (dp[r] - dm[r]) / (2 * h), 1e-6) << "row " << r << " column " << c;
-        if (same) EXPECT_NEAR(jet, r == c ? 1.0 / dt : 0.0, 1e-12) << "row " << r << " column " << c;
+        if (same)
+          EXPECT_NEAR(jet, r == c ? 1.0 / dt : 0.0, 1e-12) << "row " << r << " column " << c;
       }
     }
   }

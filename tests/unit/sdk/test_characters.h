@@ -24,8 +24,13 @@ inline CharacterModel Tree(JointType root, uint32_t seed) {
   std::uniform_real_distribution<double> u(-0.4, 0.4);
   CharacterModel m;
   m.name = "tree";
-  const JointType types[] = {root, JointType::kRevolute, JointType::kEuler3, JointType::kBall,
-                             JointType::kPrismatic, JointType::kFixed, JointType::kRevolute};
+  const JointType types[] = {root,
+                             JointType::kRevolute,
+                             JointType::kEuler3,
+                             JointType::kBall,
+                             JointType::kPrismatic,
+                             JointType::kFixed,
+                             JointType::kRevolute};
   const int parents[] = {-1, 0, 1, 0, 3, 4, 2};
   for (int b = 0; b < 7; ++b) {
     Body body;
@@ -34,7 +39,8 @@ inline CharacterModel Tree(JointType root, uint32_t seed) {
     body.joint.type = types[b];
     body.joint.name = "j" + std::to_string(b);
     body.joint.axis = Eigen::Vector3d(u(rng), u(rng), 1.0).normalized();
-    body.joint.axes = {Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitX()};
+    body.joint.axes = {Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ(),
+                       Eigen::Vector3d::UnitX()};
     body.offset = Eigen::Vector3d(u(rng), u(rng), u(rng));
     body.orientation = Eigen::Quaterniond(1.0, u(rng), u(rng), u(rng)).normalized();
     body.mass = 1.0 + b;

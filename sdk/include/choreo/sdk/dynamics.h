@@ -17,11 +17,10 @@
 // these functions (they are forces a simulator adds).
 #pragma once
 
+#include <Eigen/Core>
 #include <span>
 #include <type_traits>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "choreo/sdk/character.h"
 #include "choreo/sdk/export.h"
@@ -29,14 +28,19 @@
 
 namespace choreo::sdk {
 
+/// A spatial vector [angular; linear] (a motion or a force).
 template <class T>
 using Vector6T = Eigen::Matrix<T, 6, 1>;
+/// A spatial inertia or transform.
 template <class T>
 using Matrix6T = Eigen::Matrix<T, 6, 6>;
+/// A vector per velocity (τ, bias forces, effective inertias).
 template <class T>
 using VectorXT = Eigen::Matrix<T, Eigen::Dynamic, 1>;
+/// An nv × nv matrix (the mass matrix).
 template <class T>
 using MatrixXT = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic>;
+/// A 6 × nv matrix (the centroidal momentum matrix, the world motion axes).
 template <class T>
 using Matrix6XT = Eigen::Matrix<T, 6, Eigen::Dynamic>;
 
@@ -96,10 +100,10 @@ Matrix6T<T> SpatialInertia(double mass, const Vector3T<T>& c, const Matrix3T<T>&
 /// plus a pure `torque` (N·m). Contacts, pushes and the wind are of this kind.
 template <class T>
 struct ExternalForce {
-  int body = 0;  ///< index into CharacterModel::bodies
-  Vector3T<T> point = Vector3T<T>::Zero();
-  Vector3T<T> force = Vector3T<T>::Zero();
-  Vector3T<T> torque = Vector3T<T>::Zero();
+  int body = 0;                              ///< index into CharacterModel::bodies
+  Vector3T<T> point = Vector3T<T>::Zero();   ///< where the force acts, world frame, m
+  Vector3T<T> force = Vector3T<T>::Zero();   ///< world frame, N
+  Vector3T<T> torque = Vector3T<T>::Zero();  ///< a pure moment, world frame, N·m
 };
 
 /// Scratch of the dynamics functions at one state. Reuse one per thread (or per object) across
@@ -107,8 +111,8 @@ struct ExternalForce {
 /// are the kinematics and world-frame quantities of that call's q (and v), valid until the next.
 template <class T>
 struct DynamicsWorkspace {
-  Kinematics<T> kin;                ///< forward kinematics at q
-  Matrix6XT<T> S;                   ///< per velocity: its world motion axis (6 × nv)
+  Kinematics<T> kin;                 ///< forward kinematics at q
+  Matrix6XT<T> S;                    ///< per velocity: its world motion axis (6 × nv)
   std::vector<Matrix6T<T>> inertia;  ///< per body: spatial inertia (composite after MassMatrix)
   std::vector<Vector6T<T>> velocity, acceleration, force;  ///< per body, world frame
 };
@@ -122,8 +126,10 @@ template <class T>
 MatrixXT<T> MassMatrix(const CharacterModel& model, const T* q);
 
 /// Inverse dynamics: the joint forces τ (nv) that give the accelerations qdd (nv) at (q, v)
-/// under `gravity` (m/s², world) and the `external` forces: τ = H(q)·qdd + C(q, v) − Σ Jᵀf_ext.
-/// Recursive Newton-Euler. v or qdd may be nullptr for zero. Writes nv values to `tau`.
+/// under `gravity` (m/s², world) and the `external` forces:
+/// τ = H(q)·qdd + C(q, v) + g(q) − Σ Jᵀf_ext. Recursive Newton-Euler. q has nq values; v or qdd
+/// may be nullptr for zero. An external force naming a body the model lacks is a programmer
+/// error (CHOREO_ASSERT). Writes nv values to `tau`.
 template <class T>
 void InverseDynamics(const CharacterModel& model, const T* q, std::type_identity_t<const T*> v,
                      std::type_identity_t<const T*> qdd, const Eigen::Vector3d& gravity,
@@ -139,8 +145,8 @@ VectorXT<T> InverseDynamics(const CharacterModel& model, const T* q,
 /// The bias forces C(q, v) + g(q) (nv): what τ must be for zero acceleration, so that
 /// H·qdd = τ − BiasForces. Writes nv values to `out`.
 template <class T>
-void BiasForces(const CharacterModel& model, const T* q, const T* v,
-                const Eigen::Vector3d& gravity, DynamicsWorkspace<T>& ws, T* out);
+void BiasForces(const CharacterModel& model, const T* q, const T* v, const Eigen::Vector3d& gravity,
+                DynamicsWorkspace<T>& ws, T* out);
 /// BiasForces with a workspace of its own (allocates).
 template <class T>
 VectorXT<T> BiasForces(const CharacterModel& model, const T* q, const T* v,
@@ -180,9 +186,11 @@ extern template CHOREO_SDK_API void MassMatrix<double>(const CharacterModel&, co
                                                        MatrixXT<double>&);
 extern template CHOREO_SDK_API MatrixXT<double> MassMatrix<double>(const CharacterModel&,
                                                                    const double*);
-extern template CHOREO_SDK_API void InverseDynamics<double>(
-    const CharacterModel&, const double*, const double*, const double*, const Eigen::Vector3d&,
-    std::span<const ExternalForce<double>>, DynamicsWorkspace<double>&, double*);
+extern template CHOREO_SDK_API void InverseDynamics<double>(const CharacterModel&, const double*,
+                                                            const double*, const double*,
+                                                            const Eigen::Vector3d&,
+                                                            std::span<const ExternalForce<double>>,
+                                                            DynamicsWorkspace<double>&, double*);
 extern template CHOREO_SDK_API VectorXT<double> InverseDynamics<double>(
     const CharacterModel&, const double*, const double*, const double*, const Eigen::Vector3d&,
     std::span<const ExternalForce<double>>);
@@ -192,13 +200,12 @@ extern template CHOREO_SDK_API void BiasForces<double>(const CharacterModel&, co
 extern template CHOREO_SDK_API VectorXT<double> BiasForces<double>(const CharacterModel&,
                                                                    const double*, const double*,
                                                                    const Eigen::Vector3d&);
-extern template CHOREO_SDK_API void GeneralizedGravity<double>(const CharacterModel&,
-                                                               const double*,
+extern template CHOREO_SDK_API void GeneralizedGravity<double>(const CharacterModel&, const double*,
                                                                const Eigen::Vector3d&,
-                                                               DynamicsWorkspace<double>&,
-                                                               double*);
-extern template CHOREO_SDK_API VectorXT<double> GeneralizedGravity<double>(
-    const CharacterModel&, const double*, const Eigen::Vector3d&);
+                                                               DynamicsWorkspace<double>&, double*);
+extern template CHOREO_SDK_API VectorXT<double> GeneralizedGravity<double>(const CharacterModel&,
+                                                                           const double*,
+                                                                           const Eigen::Vector3d&);
 extern template CHOREO_SDK_API void CentroidalMomentumMatrix<double>(const CharacterModel&,
                                                                      const double*,
                                                                      DynamicsWorkspace<double>&,

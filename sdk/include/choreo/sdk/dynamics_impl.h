@@ -15,6 +15,7 @@
 
 #include <Eigen/Cholesky>
 
+#include "choreo/sdk/assert.h"
 #include "choreo/sdk/dynamics.h"
 #include "choreo/sdk/kinematics.h"
 
@@ -26,9 +27,12 @@ namespace detail {
 /// those velocities share one frame velocity in the recursion (see above).
 inline int QuaternionVelocitiesBegin(JointType type) {
   switch (type) {
-    case JointType::kBall: return 0;
-    case JointType::kFree: return 3;
-    default: return JointNv(type);
+    case JointType::kBall:
+      return 0;
+    case JointType::kFree:
+      return 3;
+    default:
+      return JointNv(type);
   }
 }
 
@@ -75,8 +79,7 @@ void CompositeInertias(const CharacterModel& model, DynamicsWorkspace<T>& ws) {
 }  // namespace detail
 
 template <class T>
-void MassMatrix(const CharacterModel& model, const T* q, DynamicsWorkspace<T>& ws,
-                MatrixXT<T>& H) {
+void MassMatrix(const CharacterModel& model, const T* q, DynamicsWorkspace<T>& ws, MatrixXT<T>& H) {
   detail::PrepareDynamics(model, q, ws);
   detail::CompositeInertias(model, ws);
   H.setZero(model.nv, model.nv);
@@ -149,6 +152,8 @@ void InverseDynamics(const CharacterModel& model, const T* q, std::type_identity
     ws.force[b] = I * A + ForceCross(V, I * V);
   }
   for (const ExternalForce<T>& e : external) {
+    CHOREO_ASSERT(e.body >= 0 && static_cast<size_t>(e.body) < nb,
+                  "InverseDynamics: an external force names a body the character lacks");
     Vector6T<T>& f = ws.force[static_cast<size_t>(e.body)];
     f.template head<3>() -= e.point.cross(e.force) + e.torque;
     f.template tail<3>() -= e.force;
@@ -177,8 +182,8 @@ VectorXT<T> InverseDynamics(const CharacterModel& model, const T* q,
 }
 
 template <class T>
-void BiasForces(const CharacterModel& model, const T* q, const T* v,
-                const Eigen::Vector3d& gravity, DynamicsWorkspace<T>& ws, T* out) {
+void BiasForces(const CharacterModel& model, const T* q, const T* v, const Eigen::Vector3d& gravity,
+                DynamicsWorkspace<T>& ws, T* out) {
   InverseDynamics<T>(model, q, v, nullptr, gravity, {}, ws, out);
 }
 

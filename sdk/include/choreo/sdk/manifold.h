@@ -49,10 +49,10 @@ void QuaternionLog(const T* q0, const T* q1, T* out) {
   using std::sqrt;
   // d = conj(q0) ⊗ q1
   const T a = q0[0], b = -q0[1], c = -q0[2], e = -q0[3];
-  T d[4] = {a * q1[0] - b * q1[1] - c * q1[2] - e * q1[3],
-            a * q1[1] + b * q1[0] + c * q1[3] - e * q1[2],
-            a * q1[2] - b * q1[3] + c * q1[0] + e * q1[1],
-            a * q1[3] + b * q1[2] - c * q1[1] + e * q1[0]};
+  T d[4] = {a * q1[0] - b * q1[1] - c * q1[2] - e * q1[3],   // w
+            a * q1[1] + b * q1[0] + c * q1[3] - e * q1[2],   // x
+            a * q1[2] - b * q1[3] + c * q1[0] + e * q1[1],   // y
+            a * q1[3] + b * q1[2] - c * q1[1] + e * q1[0]};  // z
   if (d[0] < 0.0) {
     for (T& x : d) x = -x;
   }
