@@ -21,6 +21,7 @@
 #include "choreo/sdk/plugin_abi.h"
 #include "choreo/sdk/renderer.h"
 #include "choreo/sdk/simulator.h"
+#include "choreo/sdk/step_report.h"
 #include "choreo/sdk/viewer.h"
 
 namespace choreo::sdk {
@@ -121,6 +122,13 @@ std::string ActualLayout() {
   FIELD(StepContext, gravity);
   FIELD(StepContext, host);
   FIELD(StepContext, world);
+  FIELD(StepContext, report);
+  SIZE(StepReport);
+  FIELD(StepReport, flags);
+  FIELD(StepReport, newton_iterations);
+  FIELD(StepReport, max_residual);
+  FIELD(StepReport, tolerance);
+  FIELD(StepReport, max_iterations);
   SIZE(StateLayout);
   FIELD(StateLayout, nq);
   FIELD(StateLayout, nv);
