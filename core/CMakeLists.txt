@@ -5,6 +5,7 @@ add_library(choreo_core SHARED
   src/log.cc
   src/mjcf_import.cc src/mjcf_import.h
   src/param_validation.cc
+  src/schema_json.cc include/choreo/core/schema_json.h
   src/plugin_registry.cc
   src/recorder.cc src/recorder.h
   src/scene_runtime.cc

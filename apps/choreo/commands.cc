@@ -14,6 +14,7 @@
 
 #include "choreo/core/param_validation.h"
 #include "choreo/core/plugin_registry.h"
+#include "choreo/core/schema_json.h"
 #include "choreo/core/scene_runtime.h"
 #include "choreo/core/world.h"
 #include "choreo/sdk/version.h"
@@ -78,33 +79,8 @@ bool ParseDouble(const std::string& s, double& out) {
   return end && *end == '\0' && !s.empty() && std::isfinite(out);
 }
 
-std::string JsonString(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\t': out += "\\t"; break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20) {
-          char buf[8];
-          std::snprintf(buf, sizeof(buf), "\\u%04x", c);
-          out += buf;
-        } else {
-          out += c;
-        }
-    }
-  }
-  return out + "\"";
-}
-
-std::string JsonNumber(double x) {
-  if (!std::isfinite(x)) return "null";
-  char buf[32];
-  std::snprintf(buf, sizeof(buf), "%.17g", x);
-  return buf;
-}
+using core::JsonNumber;
+using core::JsonString;
 
 // a JSON summary of every world the scene made: time, steps, hash, each simulator's centre of mass
 std::string Summary(double wall_seconds) {
@@ -448,11 +424,7 @@ int ViewCommand(const Args& args) {
 
 namespace {
 
-const char* KindName(ChoreoKind k) {
-  static const char* names[] = {"simulator", "integrator", "controller", "environment",
-                                "motion_filter", "renderer"};
-  return names[k];
-}
+using core::KindName;
 
 std::string DefaultText(const ChoreoParamSpec& s) {
   if (s.flags & CHOREO_PARAM_REQUIRED) return "(required)";
@@ -460,57 +432,28 @@ std::string DefaultText(const ChoreoParamSpec& s) {
   return d.ok() ? sdk::FormatValue(d.value()) : "(invalid default: " + d.status().message() + ")";
 }
 
-std::string JsonValue(const sdk::Value& v) {
-  struct V {
-    std::string operator()(std::monostate) const { return "null"; }
-    std::string operator()(bool b) const { return b ? "true" : "false"; }
-    std::string operator()(int64_t i) const { return std::to_string(i); }
-    std::string operator()(double d) const { return JsonNumber(d); }
-    std::string operator()(const std::string& s) const { return JsonString(s); }
-    std::string operator()(const glm::dvec2& x) const { return "[" + JsonNumber(x.x) + ", " + JsonNumber(x.y) + "]"; }
-    std::string operator()(const glm::dvec3& x) const {
-      return "[" + JsonNumber(x.x) + ", " + JsonNumber(x.y) + ", " + JsonNumber(x.z) + "]";
+// one schema entry and, for records and tagged values, its fields or alternatives indented below
+void DescribeSpec(const ChoreoParamSpec& s, const std::string& indent, std::ostream& out) {
+  out << indent << s.name << " : " << sdk::ParamTypeName(s.type);
+  if (s.unit && *s.unit && std::string(s.unit) != "1") out << " [" << s.unit << "]";
+  out << " = " << DefaultText(s);
+  if (s.type == CHOREO_PARAM_REAL || s.type == CHOREO_PARAM_INT || s.type == CHOREO_PARAM_VEC3 ||
+      s.type == CHOREO_PARAM_VEC2 || s.type == CHOREO_PARAM_REAL_LIST ||
+      s.type == CHOREO_PARAM_VEC3_LIST || s.type == CHOREO_PARAM_GRID) {
+    if (std::fabs(s.min) < 1e300 || std::fabs(s.max) < 1e300) {
+      out << "  range [" << sdk::FormatValue(s.min) << ", " << sdk::FormatValue(s.max) << "]";
     }
-    std::string operator()(const std::vector<double>& x) const {
-      std::string s = "[";
-      for (size_t i = 0; i < x.size(); ++i) s += (i ? ", " : "") + JsonNumber(x[i]);
-      return s + "]";
-    }
-    std::string operator()(const std::vector<glm::dvec3>& x) const {
-      std::string s = "[";
-      for (size_t i = 0; i < x.size(); ++i) s += (i ? ", " : "") + (*this)(x[i]);
-      return s + "]";
-    }
-    std::string operator()(const sdk::ObjectRef& r) const { return r.name.empty() ? "null" : JsonString(r.name); }
-  };
-  return std::visit(V{}, v);
-}
-
-void DescribeJson(const core::FactoryInfo& f, std::ostream& out) {
-  const ChoreoFactory& fac = *f.factory;
-  out << "{\"id\": " << JsonString(f.id) << ", \"kind\": \"" << KindName(fac.kind)
-      << "\", \"plugin\": " << JsonString(f.plugin) << ", \"version\": " << JsonString(f.plugin_version)
-      << ", \"file\": " << JsonString(f.file) << ", \"summary\": " << JsonString(fac.summary ? fac.summary : "")
-      << ", \"params\": [";
-  for (uint32_t i = 0; i < fac.param_count; ++i) {
-    const ChoreoParamSpec& s = fac.params[i];
-    out << (i ? ", " : "") << "{\"name\": " << JsonString(s.name) << ", \"type\": \""
-        << sdk::ParamTypeName(s.type) << "\", \"unit\": " << JsonString(s.unit ? s.unit : "")
-        << ", \"doc\": " << JsonString(s.doc ? s.doc : "")
-        << ", \"live\": " << ((s.flags & CHOREO_PARAM_LIVE) ? "true" : "false")
-        << ", \"required\": " << ((s.flags & CHOREO_PARAM_REQUIRED) ? "true" : "false");
-    if (s.type != CHOREO_PARAM_BOOL && s.type != CHOREO_PARAM_STRING && s.type != CHOREO_PARAM_ENUM &&
-        s.type != CHOREO_PARAM_PATH && s.type != CHOREO_PARAM_OBJECT) {
-      out << ", \"min\": " << JsonNumber(s.min) << ", \"max\": " << JsonNumber(s.max);
-    }
-    if (s.choices && *s.choices) out << ", \"choices\": " << JsonString(s.choices);
-    auto d = core::DefaultValue(s);
-    out << ", \"default\": " << (d.ok() ? JsonValue(d.value()) : "null") << "}";
   }
-  out << "]";
-  if (fac.example_params) out << ", \"example\": " << JsonString(fac.example_params);
-  if (fac.example_objects) out << ", \"example_objects\": " << JsonString(fac.example_objects);
-  out << "}";
+  auto extent = [](const ChoreoExtent& e) {
+    return std::to_string(e.min) + ".." + (e.max ? std::to_string(e.max) : std::string("any"));
+  };
+  if (s.type == CHOREO_PARAM_RECORD_LIST) out << "  records " << extent(s.rows);
+  if (s.type == CHOREO_PARAM_GRID) out << "  shape " << extent(s.rows) << " x " << extent(s.cols);
+  if (s.type == CHOREO_PARAM_ENUM) out << "  one of " << s.choices;
+  if (s.type == CHOREO_PARAM_OBJECT && s.choices && *s.choices) out << "  (a " << s.choices << ")";
+  if (s.flags & CHOREO_PARAM_LIVE) out << "  LIVE";
+  out << "\n" << indent << "    " << s.doc << "\n";
+  for (uint32_t i = 0; i < s.child_count; ++i) DescribeSpec(s.children[i], indent + "    ", out);
 }
 
 void DescribeText(const core::FactoryInfo& f, std::ostream& out) {
@@ -518,22 +461,7 @@ void DescribeText(const core::FactoryInfo& f, std::ostream& out) {
   out << f.id << "  (" << KindName(fac.kind) << ", plugin " << f.plugin << " " << f.plugin_version << ")\n"
       << "  " << (fac.summary ? fac.summary : "") << "\n  file: " << f.file << "\n";
   if (fac.param_count == 0) out << "  no parameters\n";
-  for (uint32_t i = 0; i < fac.param_count; ++i) {
-    const ChoreoParamSpec& s = fac.params[i];
-    out << "  " << s.name << " : " << sdk::ParamTypeName(s.type);
-    if (s.unit && *s.unit && std::string(s.unit) != "1") out << " [" << s.unit << "]";
-    out << " = " << DefaultText(s);
-    if (s.type == CHOREO_PARAM_REAL || s.type == CHOREO_PARAM_INT || s.type == CHOREO_PARAM_VEC3 ||
-        s.type == CHOREO_PARAM_VEC2 || s.type == CHOREO_PARAM_REAL_LIST || s.type == CHOREO_PARAM_VEC3_LIST) {
-      if (std::fabs(s.min) < 1e300 || std::fabs(s.max) < 1e300) {
-        out << "  range [" << sdk::FormatValue(s.min) << ", " << sdk::FormatValue(s.max) << "]";
-      }
-    }
-    if (s.type == CHOREO_PARAM_ENUM) out << "  one of " << s.choices;
-    if (s.type == CHOREO_PARAM_OBJECT && s.choices && *s.choices) out << "  (a " << s.choices << ")";
-    if (s.flags & CHOREO_PARAM_LIVE) out << "  LIVE";
-    out << "\n      " << s.doc << "\n";
-  }
+  for (uint32_t i = 0; i < fac.param_count; ++i) DescribeSpec(fac.params[i], "  ", out);
   if (fac.example_params) {
     out << "  example: " << fac.example_params;
     if (fac.example_objects) out << "   with " << fac.example_objects;
@@ -560,8 +488,7 @@ int PluginsCommand(const Args& args) {
       return kSceneError;
     }
     if (json) {
-      DescribeJson(*f.value(), std::cout);
-      std::cout << "\n";
+      std::cout << core::FactoryJson(*f.value()) << "\n";
     } else {
       DescribeText(*f.value(), std::cout);
     }
@@ -569,12 +496,7 @@ int PluginsCommand(const Args& args) {
   }
   auto factories = reg.Factories();
   if (json) {
-    std::cout << "[";
-    for (size_t i = 0; i < factories.size(); ++i) {
-      std::cout << (i ? ",\n " : "");
-      DescribeJson(*factories[i], std::cout);
-    }
-    std::cout << "]\n";
+    std::cout << core::FactoriesJson(factories) << "\n";
     return 0;
   }
   for (const auto* f : factories) {

@@ -10,6 +10,7 @@
 #include "choreo/core/detached.h"
 #include "choreo/core/param_validation.h"
 #include "choreo/core/plugin_registry.h"
+#include "choreo/core/schema_json.h"
 #include "choreo/core/scene_runtime.h"
 #include "choreo/core/world.h"
 #include "choreo/sdk/bvh.h"
@@ -53,32 +54,56 @@ choreo::sdk::Value ToValue(const py::handle& h, const std::string& key) {
     return Value{choreo::sdk::ObjectRef{std::get<0>(ref), std::get<1>(ref), std::get<2>(ref)}};
   }
   if (py::hasattr(h, "__fspath__")) return Value{py::str(h.attr("__fspath__")()).cast<std::string>()};
+  if (py::isinstance<py::dict>(h)) {
+    // a record, or a tagged value {tag: value}: the schema decides which
+    choreo::sdk::Record record;
+    for (auto [k, v] : py::reinterpret_borrow<py::dict>(h)) {
+      std::string field = py::str(k);
+      record.fields[field] = ToValue(v, key + "." + field);
+    }
+    return Value{std::move(record)};
+  }
   if (py::isinstance<py::sequence>(h) || py::hasattr(h, "tolist")) {
     py::object seq = py::hasattr(h, "tolist") ? h.attr("tolist")() : py::reinterpret_borrow<py::object>(h);
     if (IsNumber(seq)) return ToValue(seq, key);  // a numpy scalar
     std::vector<double> reals;
-    std::vector<glm::dvec3> vecs;
-    bool nested = false;
+    std::vector<std::vector<double>> rows;
+    choreo::sdk::RecordList records;
+    size_t index = 0;
     for (py::handle item : seq) {
+      const std::string at = key + "[" + std::to_string(index++) + "]";
       if (IsNumber(item)) {
         reals.push_back(item.cast<double>());
-      } else if (py::isinstance<py::sequence>(item)) {
-        nested = true;
-        auto v = item.cast<std::vector<double>>();
-        if (v.size() != 3) {
-          throw SceneError("parameter '" + key + "': each element of a vector list must have 3 "
-                           "components, got " + std::to_string(v.size()));
+      } else if (py::isinstance<py::dict>(item)) {
+        records.push_back(std::get<choreo::sdk::Record>(ToValue(item, at)));
+      } else if (py::isinstance<py::sequence>(item) && !py::isinstance<py::str>(item)) {
+        py::object row = py::hasattr(item, "tolist") ? item.attr("tolist")()
+                                                     : py::reinterpret_borrow<py::object>(item);
+        std::vector<double> numbers;
+        for (py::handle x : row) {
+          if (!IsNumber(x)) {
+            throw SceneError("parameter '" + at + "': element " + py::repr(x).cast<std::string>() +
+                             " is not a number");
+          }
+          numbers.push_back(x.cast<double>());
         }
-        vecs.emplace_back(v[0], v[1], v[2]);
+        rows.push_back(std::move(numbers));
       } else {
         throw SceneError("parameter '" + key + "': list element " + py::repr(item).cast<std::string>() +
-                         " is not a number or a 3-vector");
+                         " is not a number, a vector, a row of numbers or a dict");
       }
     }
-    if (nested && !reals.empty()) {
-      throw SceneError("parameter '" + key + "': a list mixes numbers and vectors");
+    const int kinds = !reals.empty() + !rows.empty() + !records.empty();
+    if (kinds > 1) {
+      throw SceneError("parameter '" + key + "': a list mixes numbers, rows and dicts");
     }
-    if (nested) return Value{vecs};
+    if (!records.empty()) return Value{std::move(records)};
+    if (!rows.empty()) {
+      // 3-long rows are vectors (a VEC3_LIST, or an N x 3 GRID); others make a grid
+      auto value = choreo::core::RowsValue(rows);
+      if (!value.ok()) throw SceneError("parameter '" + key + "': " + value.status().message());
+      return std::move(value).value();
+    }
     return Value{reals};
   }
   throw SceneError("parameter '" + key + "': value " + py::repr(h).cast<std::string>() + " of type " +
@@ -113,6 +138,30 @@ py::object FromValue(const choreo::sdk::Value& v) {
     py::object operator()(const choreo::sdk::ObjectRef& r) const {
       return r.name.empty() ? py::object(py::none()) : py::object(py::str(r.name));
     }
+    py::object operator()(const choreo::sdk::Record& r) const {
+      py::dict d;
+      for (const auto& [k, v] : r.fields) d[py::str(k)] = std::visit(*this, v);
+      return d;
+    }
+    py::object operator()(const choreo::sdk::RecordList& l) const {
+      py::list out;
+      for (const auto& r : l) out.append((*this)(r));
+      return out;
+    }
+    py::object operator()(const choreo::sdk::Grid& g) const {
+      py::list out;
+      for (uint32_t r = 0; r < g.rows; ++r) {
+        py::list row;
+        for (uint32_t c = 0; c < g.cols; ++c) row.append(g.At(r, c));
+        out.append(row);
+      }
+      return out;
+    }
+    py::object operator()(const choreo::sdk::Tagged& t) const {
+      py::dict d;
+      d[py::str(t.tag)] = t.body.empty() ? py::object(py::none()) : std::visit(*this, t.body[0]);
+      return d;
+    }
   };
   return std::visit(Visitor{}, v);
 }
@@ -124,44 +173,11 @@ py::array ToArray(const std::vector<double>& data, const std::vector<int64_t>& s
   return a;
 }
 
-const char* KindName(ChoreoKind k) {
-  static const char* names[] = {"simulator", "integrator", "controller", "environment",
-                                "motion_filter", "renderer"};
-  return names[k];
-}
+using choreo::core::KindName;
 
-py::dict SpecToDict(const ChoreoParamSpec& s) {
-  py::dict d;
-  d["name"] = s.name;
-  d["type"] = choreo::sdk::ParamTypeName(s.type);
-  d["unit"] = s.unit ? s.unit : "";
-  d["doc"] = s.doc ? s.doc : "";
-  d["live"] = (s.flags & CHOREO_PARAM_LIVE) != 0;
-  d["required"] = (s.flags & CHOREO_PARAM_REQUIRED) != 0;
-  const bool numeric = s.type == CHOREO_PARAM_REAL || s.type == CHOREO_PARAM_INT ||
-                       s.type == CHOREO_PARAM_VEC2 || s.type == CHOREO_PARAM_VEC3 ||
-                       s.type == CHOREO_PARAM_REAL_LIST || s.type == CHOREO_PARAM_VEC3_LIST;
-  if (numeric) {
-    d["min"] = s.min;
-    d["max"] = s.max;
-  }
-  if (s.type == CHOREO_PARAM_ENUM) {
-    py::list choices;
-    std::string all = s.choices ? s.choices : "";
-    size_t at = 0;
-    while (at <= all.size()) {
-      size_t bar = all.find('|', at);
-      if (bar == std::string::npos) bar = all.size();
-      choices.append(all.substr(at, bar - at));
-      at = bar + 1;
-    }
-    d["choices"] = choices;
-  }
-  if (s.type == CHOREO_PARAM_OBJECT) d["object_kind"] = s.choices ? s.choices : "";
-  auto def = choreo::core::DefaultValue(s);
-  d["default"] = def.ok() ? FromValue(def.value()) : py::object(py::none());
-  return d;
-}
+// the kernel's one JSON form of a schema, as Python objects, so that choreo.plugins() and
+// `choreo plugins --json` agree to the last field
+py::object FromJson(const std::string& text) { return py::module_::import("json").attr("loads")(text); }
 
 class PyWorld {
  public:
@@ -240,9 +256,9 @@ PYBIND11_MODULE(_choreo, m) {
            })
       .def("schema",
            [](PyWorld& self, uint32_t i) {
-             py::list out;
-             for (const auto& s : Take(self.w().Schema(i))) out.append(SpecToDict(s));
-             return out;
+             const auto schema = Take(self.w().Schema(i));
+             return FromJson(choreo::core::SchemaJson(schema.data(),
+                                                      static_cast<uint32_t>(schema.size())));
            })
       .def("probe_names", [](PyWorld& self, uint32_t i) { return self.w().ProbeNames(i); })
       .def("action_names", [](PyWorld& self, uint32_t i) { return self.w().ActionNames(i); })
@@ -324,23 +340,7 @@ PYBIND11_MODULE(_choreo, m) {
   });
 
   m.def("plugins", [] {
-    py::list out;
-    for (const auto* f : choreo::core::PluginRegistry::Global().Factories()) {
-      py::dict d;
-      d["id"] = f->id;
-      d["kind"] = KindName(f->factory->kind);
-      d["plugin"] = f->plugin;
-      d["version"] = f->plugin_version;
-      d["file"] = f->file;
-      d["summary"] = f->factory->summary ? f->factory->summary : "";
-      py::list params;
-      for (uint32_t i = 0; i < f->factory->param_count; ++i) params.append(SpecToDict(f->factory->params[i]));
-      d["params"] = params;
-      d["example"] = f->factory->example_params ? f->factory->example_params : "";
-      d["example_objects"] = f->factory->example_objects ? f->factory->example_objects : "";
-      out.append(d);
-    }
-    return out;
+    return FromJson(choreo::core::FactoriesJson(choreo::core::PluginRegistry::Global().Factories()));
   });
 
   m.def("run_options", [] {

@@ -1,6 +1,7 @@
 // Scene value parsing and schema validation.
 #include "choreo/core/param_validation.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <sstream>
@@ -25,8 +26,8 @@ std::vector<std::string> SplitTopLevel(std::string_view s) {
   size_t start = 0;
   for (size_t i = 0; i < s.size(); ++i) {
     char c = s[i];
-    if (c == '(' || c == '[') ++depth;
-    if (c == ')' || c == ']') --depth;
+    if (c == '(' || c == '[' || c == '{') ++depth;
+    if (c == ')' || c == ']' || c == '}') --depth;
     if (c == ',' && depth == 0) {
       parts.push_back(Trim(s.substr(start, i - start)));
       start = i + 1;
@@ -60,8 +61,29 @@ std::string RangeText(const ChoreoParamSpec& spec) {
   return "[" + sdk::FormatValue(spec.min) + ", " + sdk::FormatValue(spec.max) + "]";
 }
 
-std::string Head(const ChoreoParamSpec& spec, const sdk::Value& raw) {
-  return "parameter '" + std::string(spec.name) + "' = " + sdk::FormatValue(raw);
+// "parameter 'keyframes'[2].time": where in a parameter a value sits
+std::string Label(const ChoreoParamSpec& spec) { return "parameter '" + std::string(spec.name) + "'"; }
+
+std::string Head(const std::string& label, const sdk::Value& raw) {
+  return label + " = " + sdk::FormatValue(raw);
+}
+
+// "exactly 4", "at least 1", "between 2 and 8", for record counts and grid shapes
+std::string ExtentText(const ChoreoExtent& e) {
+  if (e.max == 0) return "at least " + std::to_string(e.min);
+  if (e.min == e.max) return "exactly " + std::to_string(e.min);
+  if (e.min == 0) return "at most " + std::to_string(e.max);
+  return "between " + std::to_string(e.min) + " and " + std::to_string(e.max);
+}
+
+bool InExtent(const ChoreoExtent& e, size_t n) { return n >= e.min && (e.max == 0 || n <= e.max); }
+
+std::vector<std::string> SplitChoices(const char* text) {
+  std::vector<std::string> choices;
+  std::stringstream in(text ? text : "");
+  std::string c;
+  while (std::getline(in, c, '|')) choices.push_back(c);
+  return choices;
 }
 
 bool InRange(const ChoreoParamSpec& spec, double x) {
@@ -80,12 +102,16 @@ std::string TypeNameOf(const sdk::Value& v) {
     case 7: return "list of reals";
     case 8: return "list of vec3";
     case 9: return "object";
+    case 10: return "dict";
+    case 11: return "list of dicts";
+    case 12: return "list of rows";
+    case 13: return "tagged value";
   }
   return "value";
 }
 
-sdk::Status WrongType(const ChoreoParamSpec& spec, const sdk::Value& raw, const char* expected) {
-  return sdk::Status::Error(Head(spec, raw) + " has the wrong type: expected " + expected +
+sdk::Status WrongType(const std::string& label, const sdk::Value& raw, const std::string& expected) {
+  return sdk::Status::Error(Head(label, raw) + " has the wrong type: expected " + expected +
                             ", got " + TypeNameOf(raw));
 }
 
@@ -106,11 +132,11 @@ std::optional<std::vector<double>> AsRealList(const sdk::Value& raw) {
   return std::nullopt;
 }
 
-sdk::Result<sdk::Value> CheckComponents(const ChoreoParamSpec& spec, const sdk::Value& raw,
-                                        const std::vector<double>& comps) {
+sdk::Result<sdk::Value> CheckComponents(const ChoreoParamSpec& spec, const std::string& label,
+                                        const sdk::Value& raw, const std::vector<double>& comps) {
   for (size_t i = 0; i < comps.size(); ++i) {
     if (!InRange(spec, comps[i])) {
-      return sdk::Status::Error(Head(spec, raw) + ": component " + std::to_string(i) + " = " +
+      return sdk::Status::Error(Head(label, raw) + ": component " + std::to_string(i) + " = " +
                                 sdk::FormatValue(comps[i]) + " is out of range " + RangeText(spec));
     }
   }
@@ -118,6 +144,28 @@ sdk::Result<sdk::Value> CheckComponents(const ChoreoParamSpec& spec, const sdk::
 }
 
 }  // namespace
+
+sdk::Result<sdk::Value> RowsValue(const std::vector<std::vector<double>>& rows) {
+  bool all_three = true;
+  for (const auto& r : rows) all_three = all_three && r.size() == 3;
+  if (all_three) {
+    std::vector<glm::dvec3> list;
+    for (const auto& r : rows) list.emplace_back(r[0], r[1], r[2]);
+    return sdk::Value{std::move(list)};
+  }
+  sdk::Grid grid;
+  grid.rows = static_cast<uint32_t>(rows.size());
+  grid.cols = rows.empty() ? 0 : static_cast<uint32_t>(rows[0].size());
+  for (size_t i = 0; i < rows.size(); ++i) {
+    if (rows[i].size() != grid.cols) {
+      return sdk::Status::Error("row " + std::to_string(i) + " has " +
+                                std::to_string(rows[i].size()) + " numbers, row 0 has " +
+                                std::to_string(grid.cols) + " (a grid's rows must be equally long)");
+    }
+    grid.values.insert(grid.values.end(), rows[i].begin(), rows[i].end());
+  }
+  return sdk::Value{std::move(grid)};
+}
 
 sdk::Result<sdk::Value> ParseValueText(std::string_view text_in) {
   std::string text = Trim(text_in);
@@ -131,30 +179,63 @@ sdk::Result<sdk::Value> ParseValueText(std::string_view text_in) {
   }
   sdk::Value number;
   if (ParseNumber(text, number)) return number;
+  if (text[0] == '{') {
+    // a dict, Python-style: {'key': value, ...}
+    if (text.back() != '}') return sdk::Status::Error("unbalanced braces in '" + text + "'");
+    sdk::Record record;
+    for (const std::string& item : SplitTopLevel(std::string_view(text).substr(1, text.size() - 2))) {
+      size_t colon = item.find(':');
+      if (colon == std::string::npos) {
+        return sdk::Status::Error("expected key: value, got '" + item + "' in '" + text + "'");
+      }
+      std::string key = Trim(std::string_view(item).substr(0, colon));
+      if (key.size() >= 2 && (key[0] == '\'' || key[0] == '"') && key.back() == key[0]) {
+        key = key.substr(1, key.size() - 2);
+      }
+      auto v = ParseValueText(std::string_view(item).substr(colon + 1));
+      if (!v.ok()) return v.status();
+      record.fields[key] = std::move(v).value();
+    }
+    return sdk::Value{std::move(record)};
+  }
   if (text[0] == '(' || text[0] == '[') {
     char close = text[0] == '(' ? ')' : ']';
     if (text.back() != close) {
       return sdk::Status::Error("unbalanced brackets in '" + text + "'");
     }
     std::vector<std::string> parts = SplitTopLevel(std::string_view(text).substr(1, text.size() - 2));
-    bool nested = !parts.empty() && !parts[0].empty() && (parts[0][0] == '(' || parts[0][0] == '[');
-    if (nested) {
-      std::vector<glm::dvec3> list;
+    const bool nested = !parts.empty() && !parts[0].empty() &&
+                        (parts[0][0] == '(' || parts[0][0] == '[' || parts[0][0] == '{');
+    if (nested && parts[0][0] == '{') {
+      // a list of dicts: records
+      sdk::RecordList records;
       for (const std::string& p : parts) {
         auto v = ParseValueText(p);
         if (!v.ok()) return v.status();
-        auto* comps = std::get_if<std::vector<double>>(&v.value());
-        glm::dvec3 x;
-        if (auto* v3 = std::get_if<glm::dvec3>(&v.value())) {
-          x = *v3;
-        } else if (comps && comps->size() == 3) {
-          x = {(*comps)[0], (*comps)[1], (*comps)[2]};
-        } else {
-          return sdk::Status::Error("'" + p + "' in '" + text + "' is not a 3-vector");
-        }
-        list.push_back(x);
+        auto* r = std::get_if<sdk::Record>(&v.value());
+        if (!r) return sdk::Status::Error("'" + p + "' in '" + text + "' is not a dict");
+        records.push_back(std::move(*r));
       }
-      return sdk::Value{list};
+      return sdk::Value{std::move(records)};
+    }
+    if (nested) {
+      std::vector<std::vector<double>> rows;
+      for (const std::string& p : parts) {
+        auto v = ParseValueText(p);
+        if (!v.ok()) return v.status();
+        if (auto* v3 = std::get_if<glm::dvec3>(&v.value())) {
+          rows.push_back({v3->x, v3->y, v3->z});
+        } else if (auto* v2 = std::get_if<glm::dvec2>(&v.value())) {
+          rows.push_back({v2->x, v2->y});
+        } else if (auto* comps = std::get_if<std::vector<double>>(&v.value())) {
+          rows.push_back(*comps);
+        } else {
+          return sdk::Status::Error("'" + p + "' in '" + text + "' is not a list of numbers");
+        }
+      }
+      auto value = RowsValue(rows);
+      if (!value.ok()) return sdk::Status::Error(value.status().message() + " in '" + text + "'");
+      return value;
     }
     std::vector<double> list;
     for (const std::string& p : parts) {
@@ -169,13 +250,87 @@ sdk::Result<sdk::Value> ParseValueText(std::string_view text_in) {
   return sdk::Value{text};
 }
 
-sdk::Result<sdk::Value> ValidateValue(const ChoreoParamSpec& spec, const sdk::Value& raw) {
+namespace {
+
+sdk::Result<sdk::Value> ValidateAt(const ChoreoParamSpec& spec, const sdk::Value& raw,
+                                   const std::string& label);
+
+// the default of a schema entry, or of a record field, parsed and validated
+sdk::Result<sdk::Value> DefaultAt(const ChoreoParamSpec& spec, const std::string& label) {
+  if (spec.flags & CHOREO_PARAM_REQUIRED) {
+    return sdk::Status::Error(label + " (" + sdk::ParamTypeName(spec.type) + ") is required: " +
+                              (spec.doc ? spec.doc : ""));
+  }
+  sdk::Value raw;
+  if (spec.flags & CHOREO_PARAM_NUMERIC_DEFAULT) {
+    if (spec.type == CHOREO_PARAM_BOOL) raw = spec.default_number != 0.0;
+    else if (spec.type == CHOREO_PARAM_INT) raw = static_cast<int64_t>(spec.default_number);
+    else raw = spec.default_number;
+  } else {
+    auto parsed = ParseValueText(spec.default_text ? spec.default_text : "");
+    if (!parsed.ok()) {
+      return sdk::Status::Error("default of " + label + " does not parse: " +
+                                parsed.status().message());
+    }
+    raw = parsed.value();
+    // strings keep their text as written, whatever it looks like
+    if (spec.type == CHOREO_PARAM_STRING || spec.type == CHOREO_PARAM_PATH ||
+        spec.type == CHOREO_PARAM_ENUM) {
+      raw = std::string(spec.default_text ? spec.default_text : "");
+    }
+  }
+  auto v = ValidateAt(spec, raw, label);
+  if (!v.ok()) return sdk::Status::Error("invalid default: " + v.status().message());
+  return v;
+}
+
+// a record's fields: unknown keys refused with the nearest field, missing ones defaulted
+sdk::Result<sdk::Value> ValidateRecord(const ChoreoParamSpec& spec, const sdk::Record& raw,
+                                       const std::string& label) {
+  std::vector<std::string> names;
+  for (uint32_t i = 0; i < spec.child_count; ++i) names.push_back(spec.children[i].name);
+  for (const auto& [key, value] : raw.fields) {
+    if (std::find(names.begin(), names.end(), key) != names.end()) continue;
+    std::string msg = label + " has no field '" + key + "'";
+    std::string nearest = NearestName(key, names);
+    if (!nearest.empty()) {
+      msg += "; did you mean '" + nearest + "'?";
+    } else {
+      msg += "; its fields are ";
+      for (size_t i = 0; i < names.size(); ++i) msg += (i ? ", " : "") + names[i];
+      if (names.empty()) msg += "(none)";
+    }
+    return sdk::Status::Error(msg);
+  }
+  sdk::Record out;
+  for (uint32_t i = 0; i < spec.child_count; ++i) {
+    const ChoreoParamSpec& field = spec.children[i];
+    const std::string at = label + "." + field.name;
+    auto it = raw.fields.find(field.name);
+    auto v = it != raw.fields.end() ? ValidateAt(field, it->second, at) : DefaultAt(field, at);
+    if (!v.ok()) return v.status();
+    out.fields[field.name] = std::move(v).value();
+  }
+  return sdk::Value{std::move(out)};
+}
+
+// an empty list in whatever form a scene sends it ([] arrives as an empty real list)
+bool IsEmptyList(const sdk::Value& raw) {
+  if (auto* l = std::get_if<std::vector<double>>(&raw)) return l->empty();
+  if (auto* l = std::get_if<std::vector<glm::dvec3>>(&raw)) return l->empty();
+  if (auto* l = std::get_if<sdk::RecordList>(&raw)) return l->empty();
+  if (auto* g = std::get_if<sdk::Grid>(&raw)) return g->rows == 0;
+  return false;
+}
+
+sdk::Result<sdk::Value> ValidateAt(const ChoreoParamSpec& spec, const sdk::Value& raw,
+                                   const std::string& label) {
   switch (spec.type) {
     case CHOREO_PARAM_REAL: {
       auto x = AsReal(raw);
-      if (!x) return WrongType(spec, raw, "a real number");
+      if (!x) return WrongType(label, raw, "a real number");
       if (!InRange(spec, *x)) {
-        return sdk::Status::Error(Head(spec, raw) + " is out of range " + RangeText(spec) +
+        return sdk::Status::Error(Head(label, raw) + " is out of range " + RangeText(spec) +
                                   (spec.unit && *spec.unit && std::string(spec.unit) != "1"
                                        ? std::string(" (unit ") + spec.unit + ")"
                                        : std::string()));
@@ -187,34 +342,31 @@ sdk::Result<sdk::Value> ValidateValue(const ChoreoParamSpec& spec, const sdk::Va
       if (auto* pi = std::get_if<int64_t>(&raw)) {
         i = *pi;
       } else if (auto* pd = std::get_if<double>(&raw)) {
-        if (*pd != std::floor(*pd)) return WrongType(spec, raw, "an integer");
+        if (*pd != std::floor(*pd)) return WrongType(label, raw, "an integer");
         i = static_cast<int64_t>(*pd);
       } else {
-        return WrongType(spec, raw, "an integer");
+        return WrongType(label, raw, "an integer");
       }
       if (!InRange(spec, static_cast<double>(i))) {
-        return sdk::Status::Error(Head(spec, raw) + " is out of range " + RangeText(spec));
+        return sdk::Status::Error(Head(label, raw) + " is out of range " + RangeText(spec));
       }
       return sdk::Value{i};
     }
     case CHOREO_PARAM_BOOL:
-      if (!std::holds_alternative<bool>(raw)) return WrongType(spec, raw, "True or False");
+      if (!std::holds_alternative<bool>(raw)) return WrongType(label, raw, "True or False");
       return raw;
     case CHOREO_PARAM_STRING:
     case CHOREO_PARAM_PATH:
-      if (!std::holds_alternative<std::string>(raw)) return WrongType(spec, raw, "a string");
+      if (!std::holds_alternative<std::string>(raw)) return WrongType(label, raw, "a string");
       return raw;
     case CHOREO_PARAM_ENUM: {
       auto* s = std::get_if<std::string>(&raw);
-      if (!s) return WrongType(spec, raw, std::string("one of ").append(spec.choices).c_str());
-      std::vector<std::string> choices;
-      std::stringstream in(spec.choices ? spec.choices : "");
-      std::string c;
-      while (std::getline(in, c, '|')) choices.push_back(c);
+      if (!s) return WrongType(label, raw, std::string("one of ") + (spec.choices ? spec.choices : ""));
+      std::vector<std::string> choices = SplitChoices(spec.choices);
       for (const std::string& ch : choices) {
         if (ch == *s) return raw;
       }
-      std::string msg = Head(spec, raw) + " is not one of " + (spec.choices ? spec.choices : "");
+      std::string msg = Head(label, raw) + " is not one of " + (spec.choices ? spec.choices : "");
       std::string nearest = NearestName(*s, choices);
       if (!nearest.empty()) msg += "; did you mean '" + nearest + "'?";
       return sdk::Status::Error(msg);
@@ -224,17 +376,17 @@ sdk::Result<sdk::Value> ValidateValue(const ChoreoParamSpec& spec, const sdk::Va
       const size_t n = spec.type == CHOREO_PARAM_VEC2 ? 2 : 3;
       auto comps = AsRealList(raw);
       if (!comps || comps->size() != n) {
-        return WrongType(spec, raw, n == 2 ? "a 2-vector such as (0, 1)" : "a 3-vector such as (0, 0, 1)");
+        return WrongType(label, raw, n == 2 ? "a 2-vector such as (0, 1)" : "a 3-vector such as (0, 0, 1)");
       }
-      auto ok = CheckComponents(spec, raw, *comps);
+      auto ok = CheckComponents(spec, label, raw, *comps);
       if (!ok.ok()) return ok.status();
       if (n == 2) return sdk::Value{glm::dvec2((*comps)[0], (*comps)[1])};
       return sdk::Value{glm::dvec3((*comps)[0], (*comps)[1], (*comps)[2])};
     }
     case CHOREO_PARAM_REAL_LIST: {
       auto comps = AsRealList(raw);
-      if (!comps) return WrongType(spec, raw, "a list of reals");
-      auto ok = CheckComponents(spec, raw, *comps);
+      if (!comps) return WrongType(label, raw, "a list of reals");
+      auto ok = CheckComponents(spec, label, raw, *comps);
       if (!ok.ok()) return ok.status();
       return sdk::Value{*comps};
     }
@@ -242,13 +394,13 @@ sdk::Result<sdk::Value> ValidateValue(const ChoreoParamSpec& spec, const sdk::Va
       std::vector<glm::dvec3> list;
       if (auto* l = std::get_if<std::vector<glm::dvec3>>(&raw)) {
         list = *l;
-      } else if (auto* l2 = std::get_if<std::vector<double>>(&raw); l2 && l2->empty()) {
+      } else if (IsEmptyList(raw)) {
         list = {};
       } else {
-        return WrongType(spec, raw, "a list of 3-vectors");
+        return WrongType(label, raw, "a list of 3-vectors");
       }
       for (const glm::dvec3& v : list) {
-        auto ok = CheckComponents(spec, raw, {v.x, v.y, v.z});
+        auto ok = CheckComponents(spec, label, raw, {v.x, v.y, v.z});
         if (!ok.ok()) return ok.status();
       }
       return sdk::Value{list};
@@ -257,37 +409,107 @@ sdk::Result<sdk::Value> ValidateValue(const ChoreoParamSpec& spec, const sdk::Va
       if (auto* r = std::get_if<sdk::ObjectRef>(&raw)) return sdk::Value{*r};
       if (auto* s = std::get_if<std::string>(&raw)) return sdk::Value{sdk::ObjectRef{.name = *s}};
       if (std::holds_alternative<std::monostate>(raw)) return sdk::Value{sdk::ObjectRef{}};
-      return WrongType(spec, raw, "an object handle or name");
+      return WrongType(label, raw, "an object handle or name");
+    case CHOREO_PARAM_RECORD: {
+      auto* r = std::get_if<sdk::Record>(&raw);
+      if (!r) return WrongType(label, raw, "a dict of fields");
+      return ValidateRecord(spec, *r, label);
+    }
+    case CHOREO_PARAM_RECORD_LIST: {
+      sdk::RecordList given;
+      if (auto* l = std::get_if<sdk::RecordList>(&raw)) {
+        given = *l;
+      } else if (!IsEmptyList(raw)) {
+        return WrongType(label, raw, "a list of dicts");
+      }
+      if (!InExtent(spec.rows, given.size())) {
+        return sdk::Status::Error(label + " has " + std::to_string(given.size()) +
+                                  " records; expected " + ExtentText(spec.rows));
+      }
+      sdk::RecordList out;
+      for (size_t i = 0; i < given.size(); ++i) {
+        auto v = ValidateRecord(spec, given[i], label + "[" + std::to_string(i) + "]");
+        if (!v.ok()) return v.status();
+        out.push_back(std::get<sdk::Record>(std::move(v).value()));
+      }
+      return sdk::Value{std::move(out)};
+    }
+    case CHOREO_PARAM_GRID: {
+      sdk::Grid grid;
+      if (auto* g = std::get_if<sdk::Grid>(&raw)) {
+        grid = *g;
+      } else if (auto* l = std::get_if<std::vector<glm::dvec3>>(&raw)) {
+        // rows three long arrive as 3-vectors
+        grid.rows = static_cast<uint32_t>(l->size());
+        grid.cols = l->empty() ? 0 : 3;
+        for (const glm::dvec3& v : *l) grid.values.insert(grid.values.end(), {v.x, v.y, v.z});
+      } else if (!IsEmptyList(raw)) {
+        return WrongType(label, raw, "a grid (a list of equally long rows of numbers)");
+      }
+      if (!InExtent(spec.rows, grid.rows)) {
+        return sdk::Status::Error(label + " has " + std::to_string(grid.rows) +
+                                  " rows; expected " + ExtentText(spec.rows));
+      }
+      if (grid.rows > 0 && !InExtent(spec.cols, grid.cols)) {
+        return sdk::Status::Error(label + " has " + std::to_string(grid.cols) +
+                                  " columns; expected " + ExtentText(spec.cols));
+      }
+      for (uint32_t r = 0; r < grid.rows; ++r) {
+        for (uint32_t c = 0; c < grid.cols; ++c) {
+          const double x = grid.At(r, c);
+          if (!InRange(spec, x)) {
+            return sdk::Status::Error(label + "[" + std::to_string(r) + "][" + std::to_string(c) +
+                                      "] = " + sdk::FormatValue(x) + " is out of range " +
+                                      RangeText(spec));
+          }
+        }
+      }
+      return sdk::Value{std::move(grid)};
+    }
+    case CHOREO_PARAM_TAGGED: {
+      std::vector<std::string> tags;
+      for (uint32_t i = 0; i < spec.child_count; ++i) tags.push_back(spec.children[i].name);
+      std::string all;
+      for (size_t i = 0; i < tags.size(); ++i) all += (i ? "|" : "") + tags[i];
+      // {"circle": {...}}, a tag alone ("circle": its default), or an already tagged value
+      std::string tag;
+      const sdk::Value* body = nullptr;
+      if (auto* t = std::get_if<sdk::Tagged>(&raw)) {
+        tag = t->tag;
+        if (!t->body.empty()) body = &t->body[0];
+      } else if (auto* r = std::get_if<sdk::Record>(&raw); r && r->fields.size() == 1) {
+        tag = r->fields.begin()->first;
+        body = &r->fields.begin()->second;
+      } else if (auto* s = std::get_if<std::string>(&raw)) {
+        tag = *s;
+      } else {
+        return WrongType(label, raw, "a one-key dict {tag: value} with tag one of " + all);
+      }
+      auto it = std::find(tags.begin(), tags.end(), tag);
+      if (it == tags.end()) {
+        std::string msg = label + " has the unknown tag '" + tag + "'; expected one of " + all;
+        std::string nearest = NearestName(tag, tags);
+        if (!nearest.empty()) msg += "; did you mean '" + nearest + "'?";
+        return sdk::Status::Error(msg);
+      }
+      const ChoreoParamSpec& alt = spec.children[it - tags.begin()];
+      const std::string at = label + "." + tag;
+      auto v = body ? ValidateAt(alt, *body, at) : DefaultAt(alt, at);
+      if (!v.ok()) return v.status();
+      return sdk::Value{sdk::Tagged{tag, {std::move(v).value()}}};
+    }
   }
-  return sdk::Status::Error("parameter '" + std::string(spec.name) + "' has an unknown type");
+  return sdk::Status::Error(label + " has an unknown type");
+}
+
+}  // namespace
+
+sdk::Result<sdk::Value> ValidateValue(const ChoreoParamSpec& spec, const sdk::Value& raw) {
+  return ValidateAt(spec, raw, Label(spec));
 }
 
 sdk::Result<sdk::Value> DefaultValue(const ChoreoParamSpec& spec) {
-  if (spec.flags & CHOREO_PARAM_REQUIRED) {
-    return sdk::Status::Error("parameter '" + std::string(spec.name) + "' (" +
-                              sdk::ParamTypeName(spec.type) + ") is required: " + spec.doc);
-  }
-  sdk::Value raw;
-  if (spec.flags & CHOREO_PARAM_NUMERIC_DEFAULT) {
-    if (spec.type == CHOREO_PARAM_BOOL) raw = spec.default_number != 0.0;
-    else if (spec.type == CHOREO_PARAM_INT) raw = static_cast<int64_t>(spec.default_number);
-    else raw = spec.default_number;
-  } else {
-    auto parsed = ParseValueText(spec.default_text ? spec.default_text : "");
-    if (!parsed.ok()) {
-      return sdk::Status::Error("default of parameter '" + std::string(spec.name) +
-                                "' does not parse: " + parsed.status().message());
-    }
-    raw = parsed.value();
-    // strings keep their text as written, whatever it looks like
-    if (spec.type == CHOREO_PARAM_STRING || spec.type == CHOREO_PARAM_PATH ||
-        spec.type == CHOREO_PARAM_ENUM) {
-      raw = std::string(spec.default_text ? spec.default_text : "");
-    }
-  }
-  auto v = ValidateValue(spec, raw);
-  if (!v.ok()) return sdk::Status::Error("invalid default: " + v.status().message());
-  return v;
+  return DefaultAt(spec, Label(spec));
 }
 
 sdk::Params ValidateParams(const ChoreoParamSpec* schema, uint32_t count,

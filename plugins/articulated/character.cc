@@ -14,10 +14,10 @@ namespace {
 // it is set (1) or not (0)
 constexpr int kAuxPerContact = 4;
 
-sdk::CharacterModel LoadOrThrow(const sdk::Params& params, sdk::Host& host) {
-  auto model = sdk::LoadCharacterFromParams(host, params);
+sdk::CharacterModel LoadOrThrow(const ArticulatedSettings& settings, sdk::Host& host) {
+  auto model = sdk::LoadCharacterFromSettings(host, settings.character);
   if (!model.ok()) throw sdk::Error(model.status().message());
-  const double extra = params.Real("joint_damping");
+  const double extra = settings.joint_damping;
   for (sdk::Body& b : model.value().bodies) {
     if (b.parent >= 0 || (b.joint.type != sdk::JointType::kFree && b.joint.type != sdk::JointType::kFreeEuler)) {
       b.joint.damping += extra;
@@ -26,24 +26,47 @@ sdk::CharacterModel LoadOrThrow(const sdk::Params& params, sdk::Host& host) {
   return std::move(model).value();
 }
 
-ContactSettings ContactFromParams(const sdk::Params& p) {
-  ContactSettings c;
-  c.ground = p.Bool("ground_contact");
-  c.stiffness = p.Real("contact_stiffness");
-  c.damping = p.Real("contact_damping");
-  c.friction_scale = p.Real("friction_scale");
-  c.joint_limits = p.Bool("joint_limits");
-  c.limit_stiffness = p.Real("limit_stiffness");
-  c.limit_damping = p.Real("limit_damping");
+ContactSettings ContactOf(const ArticulatedSettings& settings) {
+  ContactSettings c = settings.contact;
+  c.ground = settings.character.ground_contact;
   return c;
 }
 
 }  // namespace
 
-ArticulatedCharacter::ArticulatedCharacter(const sdk::Params& params, sdk::Host& host)
-    : ArticulatedCharacter(LoadOrThrow(params, host), ContactFromParams(params)) {
+sdk::FieldList<ArticulatedSettings> ArticulatedSettings::Fields() {
+  using S = ArticulatedSettings;
+  using C = ContactSettings;
+  return sdk::Fields<S>(
+      sdk::Embed(&S::character),
+      sdk::Embed(&S::contact,
+                 sdk::Fields<C>(
+                     sdk::Field("contact_stiffness", &C::stiffness, "N/m", {1.0, 1e9},
+                                "Normal and tangential spring of each contact point against a "
+                                "ground plane."),
+                     sdk::Field("contact_damping", &C::damping, "N*s/m", {0.0, 1e7},
+                                "Normal and tangential damper of each contact point."),
+                     sdk::Field("friction_scale", &C::friction_scale, "1", {0.0, 100.0},
+                                "Multiplies the plane's Coulomb friction coefficient.",
+                                CHOREO_PARAM_LIVE))),
+      sdk::Field("joint_damping", &S::joint_damping, "N*m*s/rad", {0.0, 1e6},
+                 "Viscous damping added to every joint's own (a limp ragdoll comes to rest with "
+                 "~1)."),
+      sdk::Embed(&S::contact,
+                 sdk::Fields<C>(
+                     sdk::Field("joint_limits", &C::joint_limits,
+                                "Push joints back inside their limits with a stiff spring."),
+                     sdk::Field("limit_stiffness", &C::limit_stiffness, "N*m/rad", {0.0, 1e9},
+                                "Spring past a joint limit (N/m on prismatic joints)."),
+                     sdk::Field("limit_damping", &C::limit_damping, "N*m*s/rad", {0.0, 1e7},
+                                "Damper while past a joint limit (only against the outward "
+                                "motion).")))));
+}
+
+ArticulatedCharacter::ArticulatedCharacter(const ArticulatedSettings& settings, sdk::Host& host)
+    : ArticulatedCharacter(LoadOrThrow(settings, host), ContactOf(settings)) {
   host_ = &host;
-  sdk::Status ok = sdk::InitialCharacterState(model_, params, q0_, v0_);
+  sdk::Status ok = sdk::InitialCharacterState(model_, settings.character, q0_, v0_);
   if (!ok.ok()) throw sdk::Error(ok.message());
   FitToStep(host.TimeStep());
 }

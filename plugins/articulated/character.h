@@ -16,7 +16,7 @@ namespace choreo::articulated {
 
 /// Contact and limit settings, read from the parameters.
 struct ContactSettings {
-  bool ground = true;
+  bool ground = true;            ///< from the character block's ground_contact
   double stiffness = 1e5;        ///< N/m, normal and tangential springs of a contact point
   double damping = 300.0;        ///< N·s/m
   double friction_scale = 1.0;   ///< multiplies the plane's friction coefficient
@@ -25,9 +25,21 @@ struct ContactSettings {
   double limit_damping = 10.0;      ///< N·m·s/rad while past a limit
 };
 
+/// The parameters of choreo.articulated.character: the engines' shared character block, then
+/// contact, damping and limits (Fields() names, bounds and docs; defaults are the initialisers).
+struct ArticulatedSettings {
+  sdk::CharacterSettings character;
+  ContactSettings contact;
+  double joint_damping = 0.0;  ///< N·m·s/rad added to every joint's own
+
+  /// The field table of the `character` factory.
+  static sdk::FieldList<ArticulatedSettings> Fields();
+};
+
 class ArticulatedCharacter final : public sdk::Simulator, public sdk::CharacterAbility {
  public:
-  ArticulatedCharacter(const sdk::Params& params, sdk::Host& host);
+  using Settings = ArticulatedSettings;
+  ArticulatedCharacter(const ArticulatedSettings& settings, sdk::Host& host);
   /// For tests: a model built in code, without a host (no ground unless AddPlane is called).
   ArticulatedCharacter(sdk::CharacterModel model, const ContactSettings& contact);
 

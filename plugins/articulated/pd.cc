@@ -9,13 +9,30 @@
 
 namespace choreo::articulated {
 
-PdController::PdController(const sdk::Params& params, sdk::Host& host)
-    : target_(params.Object("target")),
+sdk::FieldList<PdSettings> PdSettings::Fields() {
+  using S = PdSettings;
+  return sdk::Fields<S>(
+      sdk::Field("target", &S::target, "simulator",
+                 "The character simulator whose 'torque' slot this drives (added earlier)."),
+      sdk::Field("kp", &S::kp, "N*m/rad", {0.0, 1e9}, "Proportional gain of every actuated velocity.",
+                 CHOREO_PARAM_LIVE),
+      sdk::Field("kd", &S::kd, "N*m*s/rad", {0.0, 1e9}, "Derivative gain of every actuated velocity.",
+                 CHOREO_PARAM_LIVE),
+      sdk::Field("kp_list", &S::kp_list, "N*m/rad", {0.0, 1e9},
+                 "Per-velocity proportional gains (nv values; [] = kp everywhere)."),
+      sdk::Field("kd_list", &S::kd_list, "N*m*s/rad", {0.0, 1e9},
+                 "Per-velocity derivative gains (nv values; [] = kd everywhere)."),
+      sdk::Field("targets", &S::targets, "1", sdk::kAnyReal,
+                 "Target coordinates q* (nq values; [] = hold the pose at the first step)."));
+}
+
+PdController::PdController(const PdSettings& settings, sdk::Host& host)
+    : target_(settings.target),
       host_(&host),
-      kp_(params.Real("kp")),
-      kd_(params.Real("kd")),
-      kp_list_(params.RealList("kp_list")),
-      kd_list_(params.RealList("kd_list")) {
+      kp_(settings.kp),
+      kd_(settings.kd),
+      kp_list_(settings.kp_list),
+      kd_list_(settings.kd_list) {
   sdk::Object* object = host.Lookup(target_);
   sdk::CharacterAbility* character = object ? object->As<sdk::CharacterAbility>() : nullptr;
   if (!character) {
@@ -33,7 +50,7 @@ PdController::PdController(const sdk::Params& params, sdk::Host& host)
                        " velocities ([] = the uniform gain)");
     }
   }
-  const std::vector<double>& given = params.RealList("targets");
+  const std::vector<double>& given = settings.targets;
   if (!given.empty() && given.size() != static_cast<size_t>(model_->nq)) {
     throw sdk::Error("parameter 'targets' has " + std::to_string(given.size()) +
                      " values; character '" + model_->name + "' has " +

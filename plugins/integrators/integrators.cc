@@ -102,10 +102,22 @@ sdk::Status Rk4::Advance(const sdk::StepContext& ctx, sdk::Simulator& sim, sdk::
   return sdk::Status::Ok();
 }
 
-ImplicitEuler::ImplicitEuler(const sdk::Params& params, sdk::Host&)
-    : iterations_(static_cast<int>(params.Int("newton_iterations"))),
-      tolerance_(params.Real("tolerance")),
-      max_fd_size_(static_cast<int>(params.Int("max_fd_size"))) {}
+sdk::FieldList<ImplicitEulerSettings> ImplicitEulerSettings::Fields() {
+  using S = ImplicitEulerSettings;
+  return sdk::Fields<S>(
+      sdk::Field("newton_iterations", &S::newton_iterations, {1, 100},
+                 "Newton iterations per step at most."),
+      sdk::Field("tolerance", &S::tolerance, "m/s", {0.0, 1.0},
+                 "Stop iterating when every velocity residual is below this."),
+      sdk::Field("max_fd_size", &S::max_fd_size, {1, 4096},
+                 "Largest system (velocities) solved with a finite-difference Jacobian when the "
+                 "simulator offers none."));
+}
+
+ImplicitEuler::ImplicitEuler(const ImplicitEulerSettings& settings, sdk::Host&)
+    : iterations_(settings.newton_iterations),
+      tolerance_(settings.tolerance),
+      max_fd_size_(settings.max_fd_size) {}
 
 sdk::Status ImplicitEuler::Advance(const sdk::StepContext& ctx, sdk::Simulator& sim,
                                    sdk::StateView s, std::span<const double> commands, double dt) {

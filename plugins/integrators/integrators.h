@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "choreo/sdk/integrator.h"
+#include "choreo/sdk/settings.h"
 
 namespace choreo::integrators {
 
@@ -62,9 +63,20 @@ class Rk4 final : public sdk::Integrator {
 /// Backward Euler: solves v₁ = v₀ + h·a(q₀ ⊕ h·v₁, v₁) by Newton iterations using the
 /// simulator's sparse Jacobian, or finite differences for systems of at most `max_fd_size`
 /// velocities. First order, unconditionally stable on linear springs (numerically damped).
+/// The parameters of implicit Euler (Fields() names, bounds and docs).
+struct ImplicitEulerSettings {
+  int newton_iterations = 8;  ///< Newton iterations per step at most
+  double tolerance = 1e-12;   ///< m/s, stop when every velocity residual is below
+  int max_fd_size = 64;       ///< largest system solved with a finite-difference Jacobian
+
+  /// The field table of the `implicit_euler` factory.
+  static sdk::FieldList<ImplicitEulerSettings> Fields();
+};
+
 class ImplicitEuler final : public sdk::Integrator {
  public:
-  ImplicitEuler(const sdk::Params& params, sdk::Host& host);
+  using Settings = ImplicitEulerSettings;
+  ImplicitEuler(const ImplicitEulerSettings& settings, sdk::Host& host);
   int Order() const override { return 1; }
   sdk::Status Advance(const sdk::StepContext& ctx, sdk::Simulator& sim, sdk::StateView s,
                       std::span<const double> commands, double dt) override;

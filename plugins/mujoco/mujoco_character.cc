@@ -89,22 +89,45 @@ MujocoCharacter::MujocoCharacter(sdk::CharacterModel model, CharacterSettings se
   }
 }
 
-CharacterSettings MujocoCharacter::FromParams(const sdk::CharacterModel& model,
-                                              const sdk::Params& params, const sdk::Host& host) {
-  CharacterSettings s;
-  s.integrator = params.String("mujoco_integrator");
-  s.substeps = static_cast<int>(params.Int("substeps"));
+sdk::FieldList<MujocoSettings> MujocoSettings::Fields() {
+  using S = MujocoSettings;
+  using E = CharacterSettings;
+  return sdk::Fields<S>(
+      sdk::Embed(&S::character),
+      sdk::Embed(
+          &S::engine,
+          sdk::Fields<E>(
+              sdk::EnumField("mujoco_integrator", &E::integrator, "rk4|euler|implicit",
+                             "MuJoCo's integrator: 4th-order Runge-Kutta, semi-implicit Euler, or "
+                             "implicit in velocity."),
+              sdk::Field("substeps", &E::substeps, {1, 1000},
+                         "mj_step calls per world step (MuJoCo's timestep = world dt / substeps)."),
+              sdk::Field("friction", &E::friction, "1", {0.0, 100.0},
+                         "Sliding friction coefficient of the contact spheres and the ground."),
+              sdk::Field("joint_limits", &E::joint_limits,
+                         "Enforce the model's joint ranges as MuJoCo limits."),
+              // the colour is drawn as RGBA; the parameter is its RGB
+              sdk::CustomField<E>(
+                  sdk::Vec3("color", "1", "(0.85, 0.55, 0.35)", {0.0, 1.0},
+                            "Drawing colour, RGB in [0, 1]."),
+                  [](E& e, const sdk::Value& v) {
+                    const glm::dvec3 c = std::get<glm::dvec3>(v);
+                    e.color = sdk::Color(c.x, c.y, c.z, 1.0);
+                  },
+                  [](const E& e) {
+                    return sdk::Value{glm::dvec3(e.color.r, e.color.g, e.color.b)};
+                  }))));
+}
+
+CharacterSettings MujocoCharacter::FromSettings(const sdk::CharacterModel& model,
+                                                const MujocoSettings& settings,
+                                                const sdk::Host& host) {
+  CharacterSettings s = settings.engine;
   s.dt = host.TimeStep();
   const glm::dvec3 g = host.Gravity();
   s.gravity = Eigen::Vector3d(g.x, g.y, g.z);
-  s.friction = params.Real("friction");
-  s.joint_limits = params.Bool("joint_limits");
-  s.ground_contact = params.Bool("ground_contact");
-  if (params.Has("color")) {
-    const glm::dvec3 c = params.Vec3("color");
-    s.color = sdk::Color(c.x, c.y, c.z, 1.0);
-  }
-  const sdk::Status ok = sdk::InitialCharacterState(model, params, s.q0, s.v0);
+  s.ground_contact = settings.character.ground_contact;
+  const sdk::Status ok = sdk::InitialCharacterState(model, settings.character, s.q0, s.v0);
   if (!ok.ok()) throw sdk::Error(ok.message());
   return s;
 }

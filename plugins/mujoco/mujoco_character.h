@@ -12,6 +12,7 @@
 
 #include "choreo/sdk/character.h"
 #include "choreo/sdk/character_interface.h"
+#include "choreo/sdk/settings.h"
 #include "choreo/sdk/simulator.h"
 #include "mjcf_writer.h"
 
@@ -36,6 +37,16 @@ struct CharacterSettings {
   std::vector<double> v0;  ///< initial velocities (nv; empty = at rest)
 };
 
+/// The parameters of choreo.mujoco.character: the engines' shared character block, then MuJoCo's
+/// own (kept in `engine`, whose initialisers are the defaults; dt and gravity come from the world).
+struct MujocoSettings {
+  sdk::CharacterSettings character;
+  CharacterSettings engine;
+
+  /// The field table of the `character` factory.
+  static sdk::FieldList<MujocoSettings> Fields();
+};
+
 /// The character as a self-integrating simulator. State: q and v in the character's layout (equal
 /// to MuJoCo's qpos/qvel up to the order of bodies), aux = MuJoCo's qacc_warmstart (nv, in
 /// MuJoCo's dof order), the only mjData value besides qpos/qvel that carries over between steps,
@@ -47,10 +58,10 @@ class MujocoCharacter : public sdk::Simulator, public sdk::CharacterAbility {
   /// message when MuJoCo refuses it.
   MujocoCharacter(sdk::CharacterModel model, CharacterSettings settings);
 
-  /// The settings the parameters (CHOREO_CHARACTER_PARAMS and this plugin's) describe for `model`;
+  /// The engine settings the parameters describe for `model`, with the world's dt and gravity;
   /// throws sdk::Error naming the parameter on a bad q0/qdot0.
-  static CharacterSettings FromParams(const sdk::CharacterModel& model, const sdk::Params& params,
-                                      const sdk::Host& host);
+  static CharacterSettings FromSettings(const sdk::CharacterModel& model,
+                                        const MujocoSettings& settings, const sdk::Host& host);
 
   sdk::StateLayout Layout() const override;
   void InitState(sdk::StateView state) const override;

@@ -1,5 +1,6 @@
 // ABI glue of choreo.mujoco: the character of the SDK (built-in rigs, BVH and MJCF files) stepped
-// by MuJoCo 2.2, a drop-in for choreo.articulated.character.
+// by MuJoCo 2.2, a drop-in for choreo.articulated.character. The parameters are MujocoSettings
+// (mujoco_character.h).
 #include "choreo/sdk/plugin.h"
 
 #include "choreo/sdk/character_interface.h"
@@ -9,8 +10,8 @@ namespace choreo::mujoco {
 
 namespace {
 
-sdk::CharacterModel LoadModel(const sdk::Params& params, sdk::Host& host) {
-  auto loaded = sdk::LoadCharacterFromParams(host, params);
+sdk::CharacterModel LoadModel(const MujocoSettings& settings, sdk::Host& host) {
+  auto loaded = sdk::LoadCharacterFromSettings(host, settings.character);
   if (!loaded.ok()) throw sdk::Error(loaded.status().message());
   return std::move(loaded.value());
 }
@@ -20,24 +21,12 @@ sdk::CharacterModel LoadModel(const sdk::Params& params, sdk::Host& host) {
 // the factory's type: loads the model its parameters name, then builds the MuJoCo model
 class Character final : public MujocoCharacter {
  public:
-  Character(const sdk::Params& p, sdk::Host& h) : Character(LoadModel(p, h), p, h) {}
+  using Settings = MujocoSettings;
+  Character(const MujocoSettings& s, sdk::Host& h) : Character(LoadModel(s, h), s, h) {}
 
  private:
-  Character(sdk::CharacterModel model, const sdk::Params& p, sdk::Host& h)
-      : MujocoCharacter(model, FromParams(model, p, h)) {}
-};
-
-constexpr sdk::ParamSpec kCharacterParams[] = {
-    CHOREO_CHARACTER_PARAMS,
-    sdk::Enum("mujoco_integrator", "rk4", "rk4|euler|implicit",
-              "MuJoCo's integrator: 4th-order Runge-Kutta, semi-implicit Euler, or implicit in "
-              "velocity."),
-    sdk::Int("substeps", 1, {1, 1000},
-             "mj_step calls per world step (MuJoCo's timestep = world dt / substeps)."),
-    sdk::Real("friction", "1", 1.0, {0.0, 100.0},
-              "Sliding friction coefficient of the contact spheres and the ground."),
-    sdk::Bool("joint_limits", true, "Enforce the model's joint ranges as MuJoCo limits."),
-    sdk::Vec3("color", "1", "(0.85, 0.55, 0.35)", {0.0, 1.0}, "Drawing colour, RGB in [0, 1]."),
+  Character(sdk::CharacterModel model, const MujocoSettings& s, sdk::Host& h)
+      : MujocoCharacter(model, FromSettings(model, s, h)) {}
 };
 
 }  // namespace choreo::mujoco
@@ -45,5 +34,5 @@ constexpr sdk::ParamSpec kCharacterParams[] = {
 using namespace choreo;
 CHOREO_PLUGIN("choreo.mujoco", "1.0.0",
               sdk::MakeFactory<mujoco::Character>(
-                  "character", mujoco::kCharacterParams,
+                  "character",
                   "Articulated character (built-in, BVH or MJCF) simulated by MuJoCo 2.2"));

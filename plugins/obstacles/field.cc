@@ -18,8 +18,7 @@ std::string Fmt(double x) {
 }
 
 // the creature's start pose in the ground plane, from its own Layout/InitState
-std::vector<glm::dvec3> StartPose(const sdk::Params& p, sdk::Host& host) {
-  const sdk::ObjectRef& ref = p.Object("clear_of");
+std::vector<glm::dvec3> StartPose(const sdk::ObjectRef& ref, sdk::Host& host) {
   if (ref.name.empty() && ref.index == sdk::ObjectRef::kUnresolved) return {};
   auto* sim = dynamic_cast<sdk::Simulator*>(host.Lookup(ref));
   if (!sim) {
@@ -43,21 +42,53 @@ bool Overlaps(const Cylinder& c, const std::vector<glm::dvec3>& pose, double cle
 
 }  // namespace
 
-Field::Field(const sdk::Params& p, sdk::Host& host) : host_(&host), height_(p.Real("height")) {
-  const std::vector<glm::dvec3> pose = StartPose(p, host);
-  const double clearance = p.Real("clearance");
-  const std::string& layout = p.String("layout");
+sdk::FieldList<FieldSettings> FieldSettings::Fields() {
+  using S = FieldSettings;
+  return sdk::Fields<S>(
+      sdk::EnumField("layout", &S::layout, "random|grid|peg_row|list",
+                     "How cylinders are placed: seeded Poisson disk, grid, alternating peg row, "
+                     "list."),
+      sdk::Field("count", &S::count, {0, 100000}, "Number of cylinders to place (random layout)."),
+      sdk::Field("radius_min", &S::radius_min, "1", {1e-3, 1e3},
+                 "Smallest radius (random), or the radius of every cylinder (grid, peg_row)."),
+      sdk::Field("radius_max", &S::radius_max, "1", {1e-3, 1e3}, "Largest radius (random layout)."),
+      sdk::Field("gap", &S::gap, "1", {0.0, 1e3},
+                 "Least free distance between neighbouring cylinders (random layout)."),
+      sdk::Field("region_min", &S::region_min, "1", sdk::kAnyReal,
+                 "Lower corner (x, y) of the region."),
+      sdk::Field("region_max", &S::region_max, "1", sdk::kAnyReal,
+                 "Upper corner (x, y) of the region."),
+      sdk::Field("pitch", &S::pitch, "1", {1e-3, 1e4}, "Centre spacing of the grid or peg row."),
+      sdk::Field("row_start", &S::row_start, "1", {-1e6, 1e6}, "x of the first peg (peg_row)."),
+      sdk::Field("row_end", &S::row_end, "1", {-1e6, 1e6}, "Largest x of a peg (peg_row)."),
+      sdk::Field("row_offset", &S::row_offset, "1", {0.0, 1e3},
+                 "|y| of the pegs, alternating -, + from the first (peg_row)."),
+      sdk::Field("centres", &S::centres, "1", sdk::kAnyReal,
+                 "Cylinder centres (list layout; z ignored)."),
+      sdk::Field("radii", &S::radii, "1", {1e-3, 1e3},
+                 "Radii (list layout): one for all, or one per centre."),
+      sdk::Field("height", &S::height, "1", {1e-3, 1e3}, "Cylinder height above the floor."),
+      sdk::Field("clear_of", &S::clear_of, "simulator",
+                 "A creature whose start pose the cylinders must keep clear of.", true),
+      sdk::Field("clearance", &S::clearance, "1", {0.0, 1e3},
+                 "Extra free distance kept between the start pose and any cylinder."));
+}
+
+Field::Field(const FieldSettings& p, sdk::Host& host) : host_(&host), height_(p.height) {
+  const std::vector<glm::dvec3> pose = StartPose(p.clear_of, host);
+  const double clearance = p.clearance;
+  const std::string& layout = p.layout;
   std::vector<Cylinder> explicit_set;
   if (layout == "random") {
     // Poisson-disk dart throwing: radius U[r_min, r_max], centre gap >= r1 + r2 + gap
-    const double r_min = p.Real("radius_min"), r_max = p.Real("radius_max");
+    const double r_min = p.radius_min, r_max = p.radius_max;
     if (r_min > r_max) {
       throw sdk::Error("parameter 'radius_min' = " + Fmt(r_min) + " must not exceed 'radius_max' = " +
                        Fmt(r_max));
     }
-    const glm::dvec2 lo = p.Vec2("region_min"), hi = p.Vec2("region_max");
-    const double gap = p.Real("gap");
-    const int count = static_cast<int>(p.Int("count"));
+    const glm::dvec2 lo = p.region_min, hi = p.region_max;
+    const double gap = p.gap;
+    const int count = p.count;
     sdk::RandomStream rng(host.Seed());
     for (int attempt = 0; attempt < 200 * count && static_cast<int>(cylinders_.size()) < count;
          ++attempt) {
@@ -74,25 +105,25 @@ Field::Field(const sdk::Params& p, sdk::Host& host) : host_(&host), height_(p.Re
                                             std::to_string(count) + " obstacles in the region");
     }
   } else if (layout == "grid") {
-    const double pitch = p.Real("pitch");
-    const glm::dvec2 lo = p.Vec2("region_min"), hi = p.Vec2("region_max");
+    const double pitch = p.pitch;
+    const glm::dvec2 lo = p.region_min, hi = p.region_max;
     for (double y = lo.y; y <= hi.y + 1e-12; y += pitch) {
       for (double x = lo.x; x <= hi.x + 1e-12; x += pitch) {
-        const Cylinder c{x, y, p.Real("radius_min")};
+        const Cylinder c{x, y, p.radius_min};
         if (!Overlaps(c, pose, clearance)) cylinders_.push_back(c);
       }
     }
   } else if (layout == "peg_row") {
     // digest §9 test 14: x_k = start + pitch·k, y alternating −offset / +offset
-    const double start = p.Real("row_start"), end = p.Real("row_end"), pitch = p.Real("pitch");
-    const double offset = p.Real("row_offset");
+    const double start = p.row_start, end = p.row_end, pitch = p.pitch;
+    const double offset = p.row_offset;
     for (int k = 0; start + pitch * k <= end + 1e-12; ++k) {
       explicit_set.push_back({start + pitch * k, k % 2 == 0 ? -offset : offset,
-                              p.Real("radius_min")});
+                              p.radius_min});
     }
   } else {
-    const auto& centres = p.Vec3List("centres");
-    const auto& radii = p.RealList("radii");
+    const auto& centres = p.centres;
+    const auto& radii = p.radii;
     if (radii.size() != centres.size() && radii.size() != 1) {
       throw sdk::Error("parameter 'radii' has " + std::to_string(radii.size()) +
                        " entries; expected 1 or one per centre (" +
@@ -109,7 +140,7 @@ Field::Field(const sdk::Params& p, sdk::Host& host) : host_(&host), height_(p.Re
       throw sdk::Error("obstacle " + std::to_string(i) + " at (" + Fmt(c.x) + ", " + Fmt(c.y) +
                        ") with radius " + Fmt(c.radius) +
                        " overlaps the start pose of parameter 'clear_of' = '" +
-                       p.Object("clear_of").name + "'; move it or shrink it");
+                       p.clear_of.name + "'; move it or shrink it");
     }
     cylinders_.push_back(c);
   }

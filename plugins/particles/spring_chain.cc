@@ -12,34 +12,37 @@ namespace {
 
 glm::dvec3 At(std::span<const double> x, int i) { return {x[3 * i], x[3 * i + 1], x[3 * i + 2]}; }
 
-SpringChainSettings FromParams(const sdk::Params& p) {
-  SpringChainSettings s;
-  s.masses = static_cast<int>(p.Int("masses"));
-  s.mass = p.Real("mass");
-  s.spacing = p.Real("spacing");
-  s.stiffness = p.Real("stiffness");
-  s.damping = p.Real("damping");
-  s.start = p.Vec3("start");
-  s.direction = p.Vec3("direction");
-  s.ground_contact = p.Bool("ground_contact");
-  for (double x : p.RealList("pinned")) {
-    if (x != std::floor(x) || x < 0 || x >= s.masses) {
-      throw sdk::Error("parameter 'pinned' = " + sdk::FormatValue(p.Get("pinned")) +
-                       ": entry " + sdk::FormatValue(x) + " is not a mass index in [0, " +
-                       std::to_string(s.masses - 1) + "]");
-    }
-    s.pinned.push_back(static_cast<int>(x));
-  }
-  return s;
-}
-
 }  // namespace
 
-SpringChain::SpringChain(const sdk::Params& params, sdk::Host& host)
-    : SpringChain(FromParams(params), &host) {}
+sdk::FieldList<SpringChainSettings> SpringChainSettings::Fields() {
+  using S = SpringChainSettings;
+  return sdk::Fields<S>(
+      sdk::Field("masses", &S::masses, {2, 10000000}, "Number of point masses."),
+      sdk::Field("mass", &S::mass, "kg", {1e-9, 1e9}, "Mass of each point."),
+      sdk::Field("spacing", &S::spacing, "m", {1e-9, 1e6},
+                 "Initial distance and rest length between neighbours."),
+      sdk::Field("stiffness", &S::stiffness, "N/m", {1e-9, 1e12},
+                 "Spring constant of every spring.", CHOREO_PARAM_LIVE),
+      sdk::Field("damping", &S::damping, "N*s/m", {0.0, 1e9}, "Damping along every spring.",
+                 CHOREO_PARAM_LIVE),
+      sdk::Field("start", &S::start, "m", sdk::kAnyReal, "Position of the first mass."),
+      sdk::Field("direction", &S::direction, "1", sdk::kAnyReal,
+                 "Direction in which the chain is laid out (normalised; must be non-zero)."),
+      sdk::Field("pinned", &S::pinned, "1", {0, 1e7}, "Indices of masses held fixed in space."),
+      sdk::Field("ground_contact", &S::ground_contact,
+                 "Collide the masses with the planes of the geometry service (the ground)."));
+}
 
 SpringChain::SpringChain(const SpringChainSettings& settings, sdk::Host* host)
     : s_(settings), host_(host) {
+  // indices must name masses: a rule across two fields, so the schema cannot say it
+  for (double x : s_.pinned) {
+    if (x != std::floor(x) || x < 0 || x >= s_.masses) {
+      throw sdk::Error("parameter 'pinned' = " + sdk::FormatValue(s_.pinned) + ": entry " +
+                       sdk::FormatValue(x) + " is not a mass index in [0, " +
+                       std::to_string(s_.masses - 1) + "]");
+    }
+  }
   const double len = glm::length(s_.direction);
   if (!(len > 0.0)) {
     throw sdk::Error("parameter 'direction' = " + sdk::FormatValue(s_.direction) +
@@ -47,7 +50,7 @@ SpringChain::SpringChain(const SpringChainSettings& settings, sdk::Host* host)
   }
   s_.direction /= len;
   is_pinned_.assign(s_.masses, 0);
-  for (int i : s_.pinned) is_pinned_[i] = 1;
+  for (double x : s_.pinned) is_pinned_[static_cast<int>(x)] = 1;
 }
 
 sdk::StateLayout SpringChain::Layout() const { return {3 * s_.masses, 3 * s_.masses, 0}; }
@@ -222,14 +225,7 @@ void SpringChain::DescribeInterface(sdk::Interface& out) {
 }
 
 sdk::Status SpringChain::SetLiveParam(std::string_view name, const sdk::Value& value) {
-  if (name == "stiffness") {
-    s_.stiffness = std::get<double>(value);
-  } else if (name == "damping") {
-    s_.damping = std::get<double>(value);
-  } else {
-    return sdk::Simulator::SetLiveParam(name, value);
-  }
-  return sdk::Status::Ok();
+  return sdk::SetLiveField(s_, name, value);
 }
 
 void SpringChain::Draw(sdk::ConstStateView state, sdk::DrawList& out) const {

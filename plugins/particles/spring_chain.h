@@ -5,11 +5,13 @@
 
 #include <vector>
 
+#include "choreo/sdk/settings.h"
 #include "choreo/sdk/simulator.h"
 
 namespace choreo::particles {
 
-/// Settings of a chain, read from its parameters.
+/// Settings of a chain: its parameters, one declaration each (Fields() gives names, bounds and
+/// docs; the defaults are the member initialisers).
 struct SpringChainSettings {
   int masses = 10;
   double mass = 0.1;          ///< kg per point
@@ -18,13 +20,18 @@ struct SpringChainSettings {
   double damping = 0.1;       ///< N·s/m along each spring
   glm::dvec3 start{0.0, 0.0, 1.0};
   glm::dvec3 direction{1.0, 0.0, 0.0};
-  std::vector<int> pinned;
+  std::vector<double> pinned;  ///< mass indices (whole numbers below `masses`)
   bool ground_contact = true;
+
+  /// The field table of the `spring_chain` factory.
+  static sdk::FieldList<SpringChainSettings> Fields();
 };
 
 class SpringChain final : public sdk::Simulator {
  public:
-  SpringChain(const sdk::Params& params, sdk::Host& host);
+  using Settings = SpringChainSettings;
+  /// Checks what the schema cannot (a non-zero direction, pinned indices below `masses`).
+  SpringChain(const SpringChainSettings& settings, sdk::Host& host) : SpringChain(settings, &host) {}
   explicit SpringChain(const SpringChainSettings& settings, sdk::Host* host = nullptr);
 
   sdk::StateLayout Layout() const override;

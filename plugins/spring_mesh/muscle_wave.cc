@@ -17,23 +17,6 @@ glm::dvec3 FlatUnit(const glm::dvec3& d) {
   return len > 0.0 ? glm::dvec3(d.x / len, d.y / len, 0.0) : glm::dvec3(0.0);
 }
 
-MuscleWaveSettings FromParams(const sdk::Params& p) {
-  MuscleWaveSettings s;
-  const std::string& gait = p.String("gait");
-  s.gait = gait == "undulation" ? Gait::kUndulation
-           : gait == "rectilinear" ? Gait::kRectilinear
-                                   : Gait::kAuto;
-  s.head_to_tail = p.String("direction") == "head_to_tail";
-  s.amplitude = p.Real("amplitude");
-  s.wavelength = p.Real("wavelength");
-  s.period = p.Real("period");
-  s.steer = p.Bool("steer");
-  s.target_point = p.Vec3("target_point");
-  s.epsilon = p.Real("epsilon");
-  s.window = static_cast<int>(p.Int("window"));
-  return s;
-}
-
 }  // namespace
 
 SteerDecision DecideSteer(const glm::dvec3& s_fw, const glm::dvec3& t, double epsilon) {
@@ -57,8 +40,41 @@ void SteeredLengths(double l_nat, double d_right, const SteerDecision& steer, do
   out_right = l_nat + scale * d_right;
 }
 
-MuscleWave::MuscleWave(const sdk::Params& params, sdk::Host& host)
-    : s_(FromParams(params)), target_(params.Object("target")) {
+sdk::FieldList<MuscleWaveSettings> MuscleWaveSettings::Fields() {
+  using S = MuscleWaveSettings;
+  return sdk::Fields<S>(
+      sdk::Field("target", &S::target, "simulator", "The snake or worm whose muscles this drives."),
+      sdk::EnumField("gait", &S::gait, "auto|undulation|rectilinear",
+                     "Gait; auto = undulation for the snake, rectilinear for the worm."),
+      sdk::CustomField<S>(
+          sdk::Enum("direction", "head_to_tail", "head_to_tail|tail_to_head",
+                    "Direction the wave travels along the body."),
+          [](S& s, const sdk::Value& v) {
+            s.head_to_tail = std::get<std::string>(v) == "head_to_tail";
+          },
+          [](const S& s) {
+            return sdk::Value{std::string(s.head_to_tail ? "head_to_tail" : "tail_to_head")};
+          }),
+      sdk::Field("amplitude", &S::amplitude, "1", {-0.9, 0.9},
+                 "Wave amplitude c as a fraction of L_nat; 0 takes the target's preset, negative "
+                 "mirrors the wave."),
+      sdk::Field("wavelength", &S::wavelength, "1", {0.0, 1000.0},
+                 "Wavelength lambda in segments; 0 takes the target's preset."),
+      sdk::Field("period", &S::period, "1", {1e-3, 1e6}, "Wave period T (model time per cycle).",
+                 CHOREO_PARAM_LIVE),
+      sdk::Field("steer", &S::steer, "Steer the undulation toward target_point (thesis eq. 33-38).",
+                 CHOREO_PARAM_LIVE),
+      sdk::Field("target_point", &S::target_point, "1", sdk::kAnyReal, "Goal point for steering.",
+                 CHOREO_PARAM_LIVE),
+      sdk::Field("epsilon", &S::epsilon, "1", {0.0, 1.0},
+                 "Steering dead band on cos(alpha) = n.t (no turn while |n.t| <= epsilon).",
+                 CHOREO_PARAM_LIVE),
+      sdk::Field("window", &S::window, {0, 256},
+                 "Segments averaged for the forward vector s_fw; 0 = the wavelength."));
+}
+
+MuscleWave::MuscleWave(const MuscleWaveSettings& settings, sdk::Host& host)
+    : s_(settings), target_(settings.target) {
   (void)host;
 }
 

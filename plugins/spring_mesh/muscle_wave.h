@@ -22,6 +22,10 @@ struct MuscleWaveSettings {
   glm::dvec3 target_point{0.0};
   double epsilon = 0.2;     ///< dead band on cos α = n·t
   int window = 0;           ///< w segments averaged for s_fw; 0 = round(λ)
+  sdk::ObjectRef target;    ///< the snake or worm driven (required parameter)
+
+  /// The field table of the `muscle_wave` factory.
+  static sdk::FieldList<MuscleWaveSettings> Fields();
 };
 
 /// Which way goal steering turns, and how strongly (digest §5).
@@ -40,7 +44,8 @@ void SteeredLengths(double l_nat, double d_right, const SteerDecision& steer, do
 
 class MuscleWave final : public sdk::Controller {
  public:
-  MuscleWave(const sdk::Params& params, sdk::Host& host);
+  using Settings = MuscleWaveSettings;
+  MuscleWave(const MuscleWaveSettings& settings, sdk::Host& host);
   /// For tests that drive a mesh without a world (see RestLengths).
   explicit MuscleWave(const MuscleWaveSettings& settings) : s_(settings) {}
 

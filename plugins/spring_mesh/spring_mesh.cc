@@ -36,32 +36,52 @@ std::string Num(double x) {
   return out.str();
 }
 
-SpringMeshSettings FromParams(const sdk::Params& p, Topology topology) {
-  SpringMeshSettings s = topology == Topology::kPyramid ? SnakePreset() : WormPreset();
-  s.segments = static_cast<int>(p.Int("segments"));
-  s.mass = p.Real("mass");
-  s.stiffness = p.Real("stiffness");
-  s.damping = p.Real("damping");
-  s.drag = p.Real("drag");
-  s.drag_all_nodes = p.Bool("drag_all_nodes");
-  s.segment_length = p.Real("segment_length");
-  s.width = p.Real("width");
-  s.height = p.Real("height");
-  s.origin = p.Vec3("origin");
-  s.yaw = p.Real("yaw");
-  s.floor = p.Bool("floor");
-  s.directional_friction = p.Bool("directional_friction");
-  s.ratchet = p.Real("ratchet");
-  s.obstacles = p.Bool("obstacles");
-  s.restitution = p.Real("restitution");
-  s.node_contact_rule = p.Bool("node_contact_rule");
-  s.amplitude = p.Real("amplitude");
-  s.wavelength = p.Real("wavelength");
-  s.force_dt = p.Bool("force_dt");
-  return s;
-}
-
 }  // namespace
+
+sdk::FieldList<SpringMeshSettings> SpringMeshSettings::Fields() {
+  using S = SpringMeshSettings;
+  return sdk::Fields<S>(
+      sdk::Field("segments", &S::segments, {2, 256}, "Number of body segments N."),
+      sdk::Field("mass", &S::mass, "1", {1e-6, 1e6}, "Mass m of every node (model units)."),
+      sdk::Field("stiffness", &S::stiffness, "1", {1e-9, 1e6},
+                 "Spring constant k_s of every spring (model force per length; must be > 0)."),
+      sdk::Field("damping", &S::damping, "1", {0.0, 1e6},
+                 "Damping constant k_d of every spring, on the rate of length change."),
+      sdk::Field("drag", &S::drag, "1", {0.0, 1e3},
+                 "Ventral viscous drag coefficient mu: force -mu*v on each ventral node.",
+                 CHOREO_PARAM_LIVE),
+      sdk::Field("drag_all_nodes", &S::drag_all_nodes,
+                 "Apply the viscous drag to dorsal nodes as well."),
+      sdk::Field("segment_length", &S::segment_length, "1", {1e-3, 1e3},
+                 "Segment length g (model length)."),
+      sdk::Field("width", &S::width, "1", {1e-3, 1e3}, "Body width h (model length)."),
+      sdk::Field("height", &S::height, "1", {1e-3, 1e3},
+                 "Dorsal apex height z_d (snake) or cube height H (worm), model length."),
+      sdk::Field("origin", &S::origin, "1", sdk::kAnyReal, "Nose position of the rest pose."),
+      sdk::Field("yaw", &S::yaw, "rad", {-10.0, 10.0},
+                 "Initial heading about +z (0 = nose to +x)."),
+      sdk::Field("floor", &S::floor, "Inelastic floor at z = 0 with interpolated contact time."),
+      sdk::Field("directional_friction", &S::directional_friction,
+                 "Remove the backward velocity of ventral floor-contact nodes (belly scales).",
+                 CHOREO_PARAM_LIVE),
+      sdk::Field("ratchet", &S::ratchet, "1", {0.0, 1.0},
+                 "Fraction rho of the backward velocity removed per step (1 = thesis).",
+                 CHOREO_PARAM_LIVE),
+      sdk::Field("obstacles", &S::obstacles,
+                 "Collide the ventral outline with vertical cylinders of the geometry service."),
+      sdk::Field("restitution", &S::restitution, "1", {0.0, 1.0},
+                 "Obstacle restitution c (1 = elastic, frictionless, as the thesis).",
+                 CHOREO_PARAM_LIVE),
+      sdk::Field("node_contact_rule", &S::node_contact_rule,
+                 "A contact exactly on a node gives 2/3 of the impulse to it and to each of its "
+                 "two neighbours around the body (thesis 4.4)."),
+      sdk::Field("amplitude", &S::amplitude, "1", {-0.9, 0.9},
+                 "Preset muscle amplitude c (fraction of L_nat) used by muscle_wave by default."),
+      sdk::Field("wavelength", &S::wavelength, "1", {1.0, 1000.0},
+                 "Preset muscle wavelength lambda in segments, used by muscle_wave by default."),
+      sdk::Field("force_dt", &S::force_dt,
+                 "Run even when the world dt exceeds twice the estimated stability limit."));
+}
 
 SpringMeshSettings SnakePreset() { return SpringMeshSettings{}; }
 
@@ -80,21 +100,15 @@ glm::dvec3 Ratchet(const glm::dvec3& v, const glm::dvec3& s, double rho) {
   return vs < 0.0 ? v - rho * vs * s : v;
 }
 
-SpringMesh::SpringMesh(const sdk::Params& params, sdk::Host& host, Topology topology)
-    : s_(FromParams(params, topology)), host_(&host) {
+SpringMesh::SpringMesh(const SpringMeshSettings& settings, sdk::Host& host)
+    : s_(settings), host_(&host) {
   Build();
   CheckTimeStep(host.TimeStep());
 }
 
+// the bounds (segments >= 2, stiffness > 0) are the schema's: the kernel checked them
 SpringMesh::SpringMesh(const SpringMeshSettings& settings, sdk::Host* host, double dt)
     : s_(settings), host_(host) {
-  if (s_.segments < 2) {
-    throw sdk::Error("parameter 'segments' = " + std::to_string(s_.segments) +
-                     " must be at least 2");
-  }
-  if (!(s_.stiffness > 0.0)) {
-    throw sdk::Error("parameter 'stiffness' = " + Num(s_.stiffness) + " must be positive");
-  }
   Build();
   if (dt > 0.0) CheckTimeStep(dt);
 }
@@ -692,18 +706,7 @@ void SpringMesh::DescribeInterface(sdk::Interface& out) {
 }
 
 sdk::Status SpringMesh::SetLiveParam(std::string_view name, const sdk::Value& value) {
-  if (name == "ratchet") {
-    s_.ratchet = std::get<double>(value);
-  } else if (name == "drag") {
-    s_.drag = std::get<double>(value);
-  } else if (name == "restitution") {
-    s_.restitution = std::get<double>(value);
-  } else if (name == "directional_friction") {
-    s_.directional_friction = std::get<bool>(value);
-  } else {
-    return sdk::Simulator::SetLiveParam(name, value);
-  }
-  return sdk::Status::Ok();
+  return sdk::SetLiveField(s_, name, value);
 }
 
 void SpringMesh::Draw(sdk::ConstStateView state, sdk::DrawList& out) const {

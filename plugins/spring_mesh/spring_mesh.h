@@ -11,6 +11,7 @@
 
 #include <glm/geometric.hpp>
 
+#include "choreo/sdk/settings.h"
 #include "choreo/sdk/simulator.h"
 #include "collision.h"
 
@@ -43,6 +44,10 @@ struct SpringMeshSettings {
   double wavelength = 12.0;     ///< preset wavelength λ in segments, read by muscle_wave
   bool force_dt = false;        ///< accept a time step above the hard stability bound
   std::vector<Circle> extra_obstacles;  ///< test hook: circles besides the geometry service's
+
+  /// The field table shared by the `snake` and `worm` factories (topology and extra_obstacles
+  /// are no parameters: the factory's preset sets them).
+  static sdk::FieldList<SpringMeshSettings> Fields();
 };
 
 /// The Appendix presets of the thesis, as defaults of the `snake` and `worm` factories.
@@ -74,7 +79,9 @@ glm::dvec3 Ratchet(const glm::dvec3& v, const glm::dvec3& s, double rho);
 
 class SpringMesh : public sdk::Simulator {
  public:
-  SpringMesh(const sdk::Params& params, sdk::Host& host, Topology topology);
+  using Settings = SpringMeshSettings;
+  /// Builds the mesh and checks the world's time step against the stability estimate.
+  SpringMesh(const SpringMeshSettings& settings, sdk::Host& host);
   /// `dt` is checked against the stability estimate as the world's TimeStep() would be.
   explicit SpringMesh(const SpringMeshSettings& settings, sdk::Host* host = nullptr,
                       double dt = 0.0);

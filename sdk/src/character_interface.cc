@@ -101,16 +101,32 @@ void AddCharacterInterface(const CharacterModel& model, Interface& out) {
                           }});
 }
 
-Result<CharacterModel> LoadCharacterFromParams(Host& host, const Params& params) {
-  auto model = LoadCharacter(host, params.String("model"));
+FieldList<CharacterSettings> CharacterSettings::Fields() {
+  using S = CharacterSettings;
+  return sdk::Fields<S>(
+      Field("model", &S::model,
+            "A built-in character (human, rig_hinge, rig_arm2, rig_torso_arm), a .bvh file or an "
+            "MJCF .xml file."),
+      Field("position", &S::position, "m", kAnyReal,
+            "Added to the root's neutral position (free and free_euler roots)."),
+      Field("yaw", &S::yaw, "rad", {-10.0, 10.0}, "Turns a free root about +z before the start."),
+      Field("q0", &S::q0, "1", kAnyReal,
+            "Initial coordinates (nq values; [] = the neutral pose, moved by position and yaw)."),
+      Field("qdot0", &S::qdot0, "1", kAnyReal, "Initial velocities (nv values; [] = at rest)."),
+      Field("ground_contact", &S::ground_contact,
+            "The contact points touch the ground plane z = 0."));
+}
+
+Result<CharacterModel> LoadCharacterFromSettings(Host& host, const CharacterSettings& settings) {
+  auto model = LoadCharacter(host, settings.model);
   if (!model.ok()) return Status::Error("parameter 'model': " + model.status().message());
-  PlaceFixedRoots(model.value(), params);
+  PlaceFixedRoots(model.value(), settings);
   return model;
 }
 
-void PlaceFixedRoots(CharacterModel& model, const Params& params) {
-  const glm::dvec3 shift = params.Vec3("position");
-  const Eigen::Quaterniond turn(Eigen::AngleAxisd(params.Real("yaw"), Eigen::Vector3d::UnitZ()));
+void PlaceFixedRoots(CharacterModel& model, const CharacterSettings& settings) {
+  const glm::dvec3 shift = settings.position;
+  const Eigen::Quaterniond turn(Eigen::AngleAxisd(settings.yaw, Eigen::Vector3d::UnitZ()));
   for (Body& body : model.bodies) {
     if (body.parent != -1 || body.joint.type == JointType::kFree ||
         body.joint.type == JointType::kFreeEuler) {
@@ -121,10 +137,10 @@ void PlaceFixedRoots(CharacterModel& model, const Params& params) {
   }
 }
 
-Status InitialCharacterState(const CharacterModel& model, const Params& params,
+Status InitialCharacterState(const CharacterModel& model, const CharacterSettings& settings,
                              std::vector<double>& q0, std::vector<double>& v0) {
-  const std::vector<double>& q = params.RealList("q0");
-  const std::vector<double>& v = params.RealList("qdot0");
+  const std::vector<double>& q = settings.q0;
+  const std::vector<double>& v = settings.qdot0;
   if (!q.empty() && q.size() != static_cast<size_t>(model.nq)) {
     return Status::Error("parameter 'q0': " + LengthError("q0", q.size(), model.nq, model, false) +
                          "; [] gives the neutral pose");
@@ -136,8 +152,8 @@ Status InitialCharacterState(const CharacterModel& model, const Params& params,
   if (q.empty()) {
     const Eigen::VectorXd n = model.NeutralQ();
     q0.assign(n.data(), n.data() + n.size());
-    const glm::dvec3 shift = params.Vec3("position");
-    const double yaw = params.Real("yaw");
+    const glm::dvec3 shift = settings.position;
+    const double yaw = settings.yaw;
     const Eigen::Quaterniond turn(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()));
     for (size_t b = 0; b < model.bodies.size(); ++b) {
       const Body& body = model.bodies[b];

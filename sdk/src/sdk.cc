@@ -82,6 +82,10 @@ const char* ParamTypeName(ChoreoParamType type) {
     case CHOREO_PARAM_REAL_LIST: return "real_list";
     case CHOREO_PARAM_VEC3_LIST: return "vec3_list";
     case CHOREO_PARAM_OBJECT: return "object";
+    case CHOREO_PARAM_RECORD: return "record";
+    case CHOREO_PARAM_RECORD_LIST: return "record_list";
+    case CHOREO_PARAM_GRID: return "grid";
+    case CHOREO_PARAM_TAGGED: return "tagged";
   }
   return "unknown";
 }
@@ -111,6 +115,33 @@ std::string FormatValue(const Value& value) {
     }
     std::string operator()(const ObjectRef& r) const {
       return r.name.empty() ? "None" : "'" + r.name + "'";
+    }
+    // records and tags as Python dicts, grids as lists of rows
+    std::string operator()(const Record& r) const {
+      std::string s = "{";
+      bool first = true;
+      for (const auto& [key, value] : r.fields) {
+        s += (first ? "'" : ", '") + key + "': " + std::visit(*this, value);
+        first = false;
+      }
+      return s + "}";
+    }
+    std::string operator()(const RecordList& l) const {
+      std::string s = "[";
+      for (size_t i = 0; i < l.size(); ++i) s += (i ? ", " : "") + (*this)(l[i]);
+      return s + "]";
+    }
+    std::string operator()(const Grid& g) const {
+      std::string s = "[";
+      for (uint32_t r = 0; r < g.rows; ++r) {
+        s += r ? ", [" : "[";
+        for (uint32_t c = 0; c < g.cols; ++c) s += (c ? ", " : "") + FormatReal(g.At(r, c));
+        s += "]";
+      }
+      return s + "]";
+    }
+    std::string operator()(const Tagged& t) const {
+      return "{'" + t.tag + "': " + (t.body.empty() ? "None" : std::visit(*this, t.body[0])) + "}";
     }
   };
   return std::visit(Visitor{}, value);
@@ -146,6 +177,38 @@ const std::vector<glm::dvec3>& Params::Vec3List(std::string_view name) const {
 }
 const ObjectRef& Params::Object(std::string_view name) const {
   return GetAs<ObjectRef>(*this, name, "object");
+}
+
+const Record& Params::RecordValue(std::string_view name) const {
+  return GetAs<Record>(*this, name, "record");
+}
+const RecordList& Params::Records(std::string_view name) const {
+  return GetAs<RecordList>(*this, name, "record_list");
+}
+const Grid& Params::GridValue(std::string_view name) const {
+  return GetAs<Grid>(*this, name, "grid");
+}
+const Tagged& Params::TaggedValue(std::string_view name) const {
+  return GetAs<Tagged>(*this, name, "tagged");
+}
+
+const Value& Record::Get(std::string_view name) const {
+  auto it = fields.find(name);
+  if (it == fields.end()) {
+    std::string msg = "no field '" + std::string(name) + "' in this record";
+    AssertFailed("Record::Get", msg.c_str(), __FILE__, __LINE__);
+    std::abort();
+  }
+  return it->second;
+}
+
+const Value& Tagged::value() const {
+  if (body.empty()) {
+    std::string msg = "tagged value '" + tag + "' holds no value";
+    AssertFailed("Tagged::value", msg.c_str(), __FILE__, __LINE__);
+    std::abort();
+  }
+  return body[0];
 }
 
 const char* SdkVersion() { return CHOREO_SDK_VERSION; }

@@ -51,12 +51,12 @@ class NullHost final : public sdk::Host {
   std::string name_ = "test";
 };
 
-sdk::Params ImplicitParams(int max_fd) {
-  sdk::Params p;
-  p.Set("newton_iterations", int64_t{8});
-  p.Set("tolerance", 1e-13);
-  p.Set("max_fd_size", int64_t{max_fd});
-  return p;
+ImplicitEulerSettings ImplicitParams(int max_fd) {
+  ImplicitEulerSettings s;
+  s.newton_iterations = 8;
+  s.tolerance = 1e-13;
+  s.max_fd_size = max_fd;
+  return s;
 }
 
 struct OscState {

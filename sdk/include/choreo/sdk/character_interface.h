@@ -2,33 +2,32 @@
 // engines (articulated ↔ mujoco) with one line: the same probes, actions and drawing.
 #pragma once
 
+#include <string>
 #include <vector>
 
 #include "choreo/sdk/character.h"
 #include "choreo/sdk/draw_list.h"
 #include "choreo/sdk/export.h"
 #include "choreo/sdk/params.h"
+#include "choreo/sdk/settings.h"
 #include "choreo/sdk/state.h"
 
 namespace choreo::sdk {
 
 /// The parameters every character simulator takes, first in its schema, so that a scene switches
-/// engines by changing the type id only.
-#define CHOREO_CHARACTER_PARAMS                                                                    \
-  ::choreo::sdk::String("model", "human",                                                          \
-                        "A built-in character (human, rig_hinge, rig_arm2, rig_torso_arm), a .bvh " \
-                        "file or an MJCF .xml file."),                                             \
-      ::choreo::sdk::Vec3("position", "m", "(0, 0, 0)", ::choreo::sdk::kAnyReal,                   \
-                          "Added to the root's neutral position (free and free_euler roots)."),    \
-      ::choreo::sdk::Real("yaw", "rad", 0.0, {-10.0, 10.0},                                        \
-                          "Turns a free root about +z before the start."),                         \
-      ::choreo::sdk::RealList("q0", "1", "[]", ::choreo::sdk::kAnyReal,                            \
-                              "Initial coordinates (nq values; [] = the neutral pose, moved by "   \
-                              "position and yaw)."),                                               \
-      ::choreo::sdk::RealList("qdot0", "1", "[]", ::choreo::sdk::kAnyReal,                         \
-                              "Initial velocities (nv values; [] = at rest)."),                    \
-      ::choreo::sdk::Bool("ground_contact", true,                                                  \
-                          "The contact points touch the ground plane z = 0.")
+/// engines by changing the type id only. An engine embeds this block in its own settings struct
+/// (`sdk::Embed(&MySettings::character)` in its field table).
+struct CharacterSettings {
+  std::string model = "human";     ///< built-in name, .bvh or MJCF .xml file
+  glm::dvec3 position{0.0};        ///< m, added to the root's neutral position
+  double yaw = 0.0;                ///< rad about +z, applied to a free root before the start
+  std::vector<double> q0;          ///< initial coordinates (nq; empty = neutral pose)
+  std::vector<double> qdot0;       ///< initial velocities (nv; empty = at rest)
+  bool ground_contact = true;      ///< contact points touch the plane z = 0
+
+  /// The field table of the block: model, position, yaw, q0, qdot0, ground_contact.
+  CHOREO_SDK_API static FieldList<CharacterSettings> Fields();
+};
 
 /// The ability of every character simulator (Object::As<CharacterAbility>()): its model, which
 /// controllers (PD, antagonistic actuators) and motion tools read.
@@ -42,19 +41,21 @@ class CharacterAbility {
 
 class Host;
 
-/// The character a simulator's CHOREO_CHARACTER_PARAMS name: LoadCharacter on `model`, then
-/// PlaceFixedRoots. The error starts with "parameter 'model': ". Every engine loads through this,
-/// so characters are placed the same way whichever engine runs them.
-CHOREO_SDK_API Result<CharacterModel> LoadCharacterFromParams(Host& host, const Params& params);
+/// The character the settings name: LoadCharacter on `model`, then PlaceFixedRoots. The error
+/// starts with "parameter 'model': ". Every engine loads through this, so characters are placed
+/// the same way whichever engine runs them.
+CHOREO_SDK_API Result<CharacterModel> LoadCharacterFromSettings(Host& host,
+                                                                const CharacterSettings& settings);
 
 /// Moves the roots that are welded or hinged to the world (not free ones: InitialCharacterState
-/// places those in q) by the `position` and `yaw` of CHOREO_CHARACTER_PARAMS, so two fixed-base
-/// characters can stand side by side.
-CHOREO_SDK_API void PlaceFixedRoots(CharacterModel& model, const Params& params);
+/// places those in q) by the `position` and `yaw` of the settings, so two fixed-base characters
+/// can stand side by side.
+CHOREO_SDK_API void PlaceFixedRoots(CharacterModel& model, const CharacterSettings& settings);
 
-/// The initial state the CHOREO_CHARACTER_PARAMS describe; the error names the parameter, the
-/// length given and the length the model needs.
-CHOREO_SDK_API Status InitialCharacterState(const CharacterModel& model, const Params& params,
+/// The initial state the settings describe; the error names the parameter, the length given and
+/// the length the model needs (a rule across the model and q0/qdot0 that no schema can state).
+CHOREO_SDK_API Status InitialCharacterState(const CharacterModel& model,
+                                            const CharacterSettings& settings,
                                             std::vector<double>& q0, std::vector<double>& v0);
 
 /// Adds the probes `q` (nq), `qdot` (nv), `center_of_mass`, `linear_momentum`,

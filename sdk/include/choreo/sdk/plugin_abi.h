@@ -82,7 +82,12 @@ typedef enum ChoreoParamType {
   CHOREO_PARAM_VEC3 = 7,
   CHOREO_PARAM_REAL_LIST = 8,
   CHOREO_PARAM_VEC3_LIST = 9,
-  CHOREO_PARAM_OBJECT = 10
+  CHOREO_PARAM_OBJECT = 10,
+  CHOREO_PARAM_RECORD = 11,      /* one record: named, typed fields (`children`) */
+  CHOREO_PARAM_RECORD_LIST = 12, /* a list of records (keyframes, poses, control points) */
+  CHOREO_PARAM_GRID = 13,        /* a 2-D array of reals, row-major, shape checked (`rows`, `cols`) */
+  CHOREO_PARAM_TAGGED = 14       /* one of several named shapes (`children`: one per tag) */
+  /* 15 is kept for MOTION (a choreo.Motion or a BVH path) once the SDK's Motion type exists. */
 } ChoreoParamType;
 
 /** The parameter may change while the world runs (applied between steps). */
@@ -91,6 +96,12 @@ typedef enum ChoreoParamType {
 #define CHOREO_PARAM_REQUIRED 0x2u
 /** The numeric default is in `default_number` (REAL, INT, BOOL); otherwise in `default_text`. */
 #define CHOREO_PARAM_NUMERIC_DEFAULT 0x4u
+
+/** A count allowed for a list's records or a grid's rows or columns: inclusive, `max` 0 = no upper
+ * limit; `min == max` fixes it. */
+typedef struct ChoreoExtent {
+  uint32_t min, max;
+} ChoreoExtent;
 
 /** One parameter of a factory's schema. */
 typedef struct ChoreoParamSpec {
@@ -103,6 +114,14 @@ typedef struct ChoreoParamSpec {
   const char* choices;      /* ENUM: "a|b|c"; OBJECT: the kind expected ("simulator") or "" */
   const char* doc;          /* one sentence, printed by `choreo plugins --describe` */
   uint32_t flags;           /* CHOREO_PARAM_LIVE | CHOREO_PARAM_REQUIRED | ... */
+  /* RECORD, RECORD_LIST: the fields of a record (scalar and vector types, each with its own
+   * bounds and default); TAGGED: one entry per alternative, its name the tag and its type the
+   * shape (a RECORD for `{"circle": {...}}`, a VEC3_LIST for `{"polyline": [...]}`). The array
+   * lives as long as the schema. NULL and 0 for other types. */
+  const struct ChoreoParamSpec* children;
+  uint32_t child_count;
+  ChoreoExtent rows;        /* RECORD_LIST: number of records; GRID: rows */
+  ChoreoExtent cols;        /* GRID: columns */
 } ChoreoParamSpec;
 
 /** The result of a call across the boundary: code 0 is success, message is NUL-terminated. */
