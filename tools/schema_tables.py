@@ -32,9 +32,15 @@ def fmt_value(v, kind):
         return "True" if v else "False"
     if isinstance(v, (int, float)):
         return fmt_number(float(v) if kind != "int" else v, kind)
+    if isinstance(v, dict):
+        # records and tagged values, as a scene writes them
+        return "{" + ", ".join(f"'{k}': {fmt_value(x, 'real')}" for k, x in v.items()) + "}"
     if isinstance(v, (tuple, list)):
-        inner = ", ".join(fmt_value(x, "real") for x in v)
-        return f"({inner})" if isinstance(v, tuple) else f"[{inner}]"
+        # the JSON schema writes vectors as arrays: show them as the tuples a scene writes
+        vector = kind in ("vec2", "vec3") or isinstance(v, tuple)
+        inner_kind = "vec3" if kind in ("vec3_list",) else "real"
+        inner = ", ".join(fmt_value(x, inner_kind) for x in v)
+        return f"({inner})" if vector else f"[{inner}]"
     return str(v)
 
 
@@ -44,6 +50,10 @@ def fmt_range(p):
         return " \\| ".join(f"`{c}`" for c in p["choices"])
     if kind == "object":
         return f"a {p.get('object_kind', 'object')}"
+    if "fields" in p:
+        return "fields " + ", ".join(f"`{f['name']}`" for f in p["fields"])
+    if "alternatives" in p:
+        return "one of " + ", ".join(f"`{a['name']}`" for a in p["alternatives"])
     if "min" not in p or "max" not in p:
         return "—"
     lo, hi = p["min"], p["max"]

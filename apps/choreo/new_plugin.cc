@@ -41,11 +41,31 @@ const std::map<std::string, const char*> kSources = {
 
 namespace @NAME@ {
 
+// the parameters, one declaration each: the member initialisers are the defaults, Fields() gives
+// names, units, bounds and docs; the kernel validates a scene against them before create
+struct BobSettings {
+  double stiffness = 20.0;        // N/m
+  double damping = 0.5;           // N*s/m
+  double mass = 1.0;              // kg
+  glm::dvec3 start{0.5, 0.0, 1.0};  // m
+
+  static choreo::sdk::FieldList<BobSettings> Fields() {
+    using S = BobSettings;
+    namespace sdk = choreo::sdk;
+    return sdk::Fields<S>(
+        sdk::Field("stiffness", &S::stiffness, "N/m", {1e-9, 1e9},
+                   "Spring constant towards the origin."),
+        sdk::Field("damping", &S::damping, "N*s/m", {0.0, 1e9}, "Viscous damping."),
+        sdk::Field("mass", &S::mass, "kg", {1e-9, 1e9}, "Mass of the bob."),
+        sdk::Field("start", &S::start, "m", {-1e6, 1e6}, "Initial position."));
+  }
+};
+
 class Bob final : public choreo::sdk::Simulator {
  public:
-  Bob(const choreo::sdk::Params& p, choreo::sdk::Host&)
-      : stiffness_(p.Real("stiffness")), damping_(p.Real("damping")), mass_(p.Real("mass")),
-        start_(p.Vec3("start")) {}
+  using Settings = BobSettings;
+  Bob(const BobSettings& s, choreo::sdk::Host&)
+      : stiffness_(s.stiffness), damping_(s.damping), mass_(s.mass), start_(s.start) {}
 
   // three coordinates and three velocities, held by the world (snapshots include them)
   choreo::sdk::StateLayout Layout() const override { return {3, 3, 0}; }
@@ -76,28 +96,34 @@ class Bob final : public choreo::sdk::Simulator {
   glm::dvec3 start_;
 };
 
-constexpr choreo::sdk::ParamSpec kParams[] = {
-    choreo::sdk::Real("stiffness", "N/m", 20.0, {1e-9, 1e9}, "Spring constant towards the origin."),
-    choreo::sdk::Real("damping", "N*s/m", 0.5, {0.0, 1e9}, "Viscous damping."),
-    choreo::sdk::Real("mass", "kg", 1.0, {1e-9, 1e9}, "Mass of the bob."),
-    choreo::sdk::Vec3("start", "m", "(0.5, 0, 1)", {-1e6, 1e6}, "Initial position."),
-};
-
 }  // namespace @NAME@
 
 CHOREO_PLUGIN("@PLUGIN@", "0.1.0",
-              choreo::sdk::MakeFactory<@NAME@::Bob>("@FACTORY@", @NAME@::kParams,
-                                                      "A damped point mass on a spring"));
+              choreo::sdk::MakeFactory<@NAME@::Bob>("@FACTORY@", "A damped point mass on a spring"));
 )TPL"},
     {"controller", R"TPL(// @ID@: pushes every mass of a spring chain with a constant force (a starting point).
 #include <choreo/sdk/plugin.h>
 
 namespace @NAME@ {
 
+struct PushSettings {
+  choreo::sdk::ObjectRef target;   // required: no default
+  glm::dvec3 force{0.1, 0.0, 0.0};  // N
+
+  static choreo::sdk::FieldList<PushSettings> Fields() {
+    using S = PushSettings;
+    namespace sdk = choreo::sdk;
+    return sdk::Fields<S>(
+        sdk::Field("target", &S::target, "simulator",
+                   "The simulator to push (it needs an 'external_force' slot)."),
+        sdk::Field("force", &S::force, "N", {-1e6, 1e6}, "Force on each mass.", CHOREO_PARAM_LIVE));
+  }
+};
+
 class Push final : public choreo::sdk::Controller {
  public:
-  Push(const choreo::sdk::Params& p, choreo::sdk::Host&)
-      : target_(p.Object("target")), force_(p.Vec3("force")) {}
+  using Settings = PushSettings;
+  Push(const PushSettings& s, choreo::sdk::Host&) : target_(s.target), force_(s.force) {}
 
   // bind the target's command slot once; Compute then writes it every step
   choreo::sdk::Status Prepare(choreo::sdk::PrepareContext& scene) override {
@@ -123,16 +149,11 @@ class Push final : public choreo::sdk::Controller {
   choreo::sdk::CommandBinding binding_;
 };
 
-constexpr choreo::sdk::ParamSpec kParams[] = {
-    choreo::sdk::ObjectParam("target", "simulator", "The simulator to push (it needs an 'external_force' slot)."),
-    choreo::sdk::Vec3("force", "N", "(0.1, 0, 0)", {-1e6, 1e6}, "Force on each mass.", CHOREO_PARAM_LIVE),
-};
-
 }  // namespace @NAME@
 
 CHOREO_PLUGIN("@PLUGIN@", "0.1.0",
               choreo::sdk::MakeFactory<@NAME@::Push>(
-                  "@FACTORY@", @NAME@::kParams, "Pushes a spring chain with a constant force",
+                  "@FACTORY@", "Pushes a spring chain with a constant force",
                   "target=@chain", "chain=choreo.particles.spring_chain masses=4"));
 )TPL"},
     {"integrator", R"TPL(// @ID@: the explicit midpoint method, second order (a starting point).
@@ -177,12 +198,26 @@ CHOREO_PLUGIN("@PLUGIN@", "0.1.0",
 
 namespace @NAME@ {
 
+struct BoulderSettings {
+  glm::dvec3 center{0.0, 0.0, 0.5};  // m
+  double radius = 0.5;               // m
+
+  static choreo::sdk::FieldList<BoulderSettings> Fields() {
+    using S = BoulderSettings;
+    namespace sdk = choreo::sdk;
+    return sdk::Fields<S>(
+        sdk::Field("center", &S::center, "m", {-1e6, 1e6}, "Centre of the sphere."),
+        sdk::Field("radius", &S::radius, "m", {1e-6, 1e6}, "Radius of the sphere."));
+  }
+};
+
 class Boulder final : public choreo::sdk::Environment {
  public:
-  Boulder(const choreo::sdk::Params& p, choreo::sdk::Host& host) {
+  using Settings = BoulderSettings;
+  Boulder(const BoulderSettings& s, choreo::sdk::Host& host) {
     shape_.type = choreo::sdk::ShapeType::kSphere;
-    shape_.position = p.Vec3("center");
-    shape_.radius = p.Real("radius");
+    shape_.position = s.center;
+    shape_.radius = s.radius;
     auto id = host.Geometry().Add(shape_);
     if (!id.ok()) throw choreo::sdk::Error(id.status().message());
   }
@@ -194,25 +229,30 @@ class Boulder final : public choreo::sdk::Environment {
   choreo::sdk::Shape shape_;
 };
 
-constexpr choreo::sdk::ParamSpec kParams[] = {
-    choreo::sdk::Vec3("center", "m", "(0, 0, 0.5)", {-1e6, 1e6}, "Centre of the sphere."),
-    choreo::sdk::Real("radius", "m", 0.5, {1e-6, 1e6}, "Radius of the sphere."),
-};
-
 }  // namespace @NAME@
 
 CHOREO_PLUGIN("@PLUGIN@", "0.1.0",
-              choreo::sdk::MakeFactory<@NAME@::Boulder>("@FACTORY@", @NAME@::kParams,
-                                                          "A spherical obstacle"));
+              choreo::sdk::MakeFactory<@NAME@::Boulder>("@FACTORY@", "A spherical obstacle"));
 )TPL"},
     {"motion_filter", R"TPL(// @ID@: scales every coordinate of a motion (a starting point).
 #include <choreo/sdk/plugin.h>
 
 namespace @NAME@ {
 
+struct ScaleSettings {
+  double gain = 1.0;
+
+  static choreo::sdk::FieldList<ScaleSettings> Fields() {
+    namespace sdk = choreo::sdk;
+    return sdk::Fields<ScaleSettings>(sdk::Field("gain", &ScaleSettings::gain, "1", {-1e6, 1e6},
+                                                 "Factor applied to every coordinate."));
+  }
+};
+
 class Scale final : public choreo::sdk::MotionFilter {
  public:
-  Scale(const choreo::sdk::Params& p, choreo::sdk::Host&) : gain_(p.Real("gain")) {}
+  using Settings = ScaleSettings;
+  Scale(const ScaleSettings& s, choreo::sdk::Host&) : gain_(s.gain) {}
   choreo::sdk::Result<choreo::sdk::Motion> Apply(const choreo::sdk::Motion& in) override {
     choreo::sdk::Motion out = in;
     for (double& x : out.frames) x *= gain_;
@@ -223,15 +263,10 @@ class Scale final : public choreo::sdk::MotionFilter {
   double gain_;
 };
 
-constexpr choreo::sdk::ParamSpec kParams[] = {
-    choreo::sdk::Real("gain", "1", 1.0, {-1e6, 1e6}, "Factor applied to every coordinate."),
-};
-
 }  // namespace @NAME@
 
 CHOREO_PLUGIN("@PLUGIN@", "0.1.0",
-              choreo::sdk::MakeFactory<@NAME@::Scale>("@FACTORY@", @NAME@::kParams,
-                                                        "Scales a motion's coordinates"));
+              choreo::sdk::MakeFactory<@NAME@::Scale>("@FACTORY@", "Scales a motion's coordinates"));
 )TPL"},
     {"renderer", R"TPL(// @ID@: draws sphere centres as dots seen from above (a starting point).
 #include <algorithm>
@@ -240,9 +275,20 @@ CHOREO_PLUGIN("@PLUGIN@", "0.1.0",
 
 namespace @NAME@ {
 
+struct TopViewSettings {
+  double extent = 10.0;  // m
+
+  static choreo::sdk::FieldList<TopViewSettings> Fields() {
+    namespace sdk = choreo::sdk;
+    return sdk::Fields<TopViewSettings>(sdk::Field("extent", &TopViewSettings::extent, "m",
+                                                   {1e-6, 1e6}, "Width of the square seen."));
+  }
+};
+
 class TopView final : public choreo::sdk::Renderer {
  public:
-  TopView(const choreo::sdk::Params& p, choreo::sdk::Host&) : extent_(p.Real("extent")) {}
+  using Settings = TopViewSettings;
+  TopView(const TopViewSettings& s, choreo::sdk::Host&) : extent_(s.extent) {}
   choreo::sdk::Status Render(const choreo::sdk::DrawList& draw, const choreo::sdk::Camera&,
                              choreo::sdk::Image& out) override {
     if (out.width <= 0 || out.height <= 0) return choreo::sdk::Status::Error("image size must be positive");
@@ -262,15 +308,10 @@ class TopView final : public choreo::sdk::Renderer {
   double extent_;
 };
 
-constexpr choreo::sdk::ParamSpec kParams[] = {
-    choreo::sdk::Real("extent", "m", 10.0, {1e-6, 1e6}, "Width of the square seen."),
-};
-
 }  // namespace @NAME@
 
 CHOREO_PLUGIN("@PLUGIN@", "0.1.0",
-              choreo::sdk::MakeFactory<@NAME@::TopView>("@FACTORY@", @NAME@::kParams,
-                                                          "Top-down dot renderer"));
+              choreo::sdk::MakeFactory<@NAME@::TopView>("@FACTORY@", "Top-down dot renderer"));
 )TPL"},
 };
 

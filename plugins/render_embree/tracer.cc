@@ -165,10 +165,22 @@ float ToSrgb(float linear) {
 
 }  // namespace
 
-Tracer::Tracer(const sdk::Params& p, sdk::Host&)
-    : Tracer(TracerSettings{static_cast<int>(p.Int("samples")), p.Bool("shadows"), p.Vec3("sun"),
-                            p.Real("sun_intensity"), p.Vec3("sky"), p.Bool("grid"),
-                            p.Real("grid_spacing"), static_cast<int>(p.Int("threads"))}) {}
+sdk::FieldList<TracerSettings> TracerSettings::Fields() {
+  using S = TracerSettings;
+  return sdk::Fields<S>(
+      sdk::Field("samples", &S::samples, {1, 1024},
+                 "Samples per pixel (rounded to a square: 1, 4, 9, 16, ...)."),
+      sdk::Field("shadows", &S::shadows, "Cast hard shadows from the sun."),
+      sdk::Field("sun", &S::sun, "1", {-1, 1}, "Direction towards the sun (normalised)."),
+      sdk::Field("sun_intensity", &S::sun_intensity, "1", {0.0, 100.0},
+                 "Brightness of the sun relative to white."),
+      sdk::Field("sky", &S::sky, "1", {0, 1},
+                 "Sky colour, linear RGB: background and ambient light."),
+      sdk::Field("grid", &S::grid, "Draw grid lines on planes."),
+      sdk::Field("grid_spacing", &S::grid_spacing, "m", {1e-3, 1e6}, "Distance between grid lines."),
+      sdk::Field("threads", &S::threads, {0, 256},
+                 "Render threads; 0 uses every core (the image does not depend on it)."));
+}
 
 Tracer::Tracer(const TracerSettings& settings) : s_(settings) {
   if (!(glm::length(s_.sun) > 0.0)) {

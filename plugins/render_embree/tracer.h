@@ -8,10 +8,11 @@
 #include <vector>
 
 #include "choreo/sdk/renderer.h"
+#include "choreo/sdk/settings.h"
 
 namespace choreo::render_embree {
 
-/// Settings read from the factory's parameters.
+/// The factory's parameters (Fields() names, bounds and docs; defaults are the initialisers).
 struct TracerSettings {
   int samples = 4;                           ///< samples per pixel (a square number is best)
   bool shadows = true;                       ///< cast shadow rays to the sun
@@ -21,11 +22,16 @@ struct TracerSettings {
   bool grid = true;                          ///< draw a grid on planes
   double grid_spacing = 1.0;                 ///< m
   int threads = 0;                           ///< 0: every core
+
+  /// The field table of the `tracer` factory.
+  static sdk::FieldList<TracerSettings> Fields();
 };
 
 class Tracer final : public sdk::Renderer {
  public:
-  Tracer(const sdk::Params& params, sdk::Host& host);
+  using Settings = TracerSettings;
+  Tracer(const TracerSettings& settings, sdk::Host&) : Tracer(settings) {}
+  /// Throws sdk::Error for a zero sun direction (bounds cannot say "non-zero").
   explicit Tracer(const TracerSettings& settings);
   ~Tracer() override;
 

@@ -676,12 +676,29 @@ bool IsSoftwareRenderer(const std::string& name) {
 
 // ---- Viewer ----
 
-Viewer::Viewer(const sdk::Params& p, sdk::Host& host)
-    : Viewer(ViewerSettings{
-          static_cast<int>(p.Int("msaa")), p.Bool("vsync"),
-          SceneStyle{p.Vec3("background"), p.Vec3("sun"), p.Bool("grid"), p.Real("grid_spacing")},
-          static_cast<int>(p.Int("steps_per_frame")), p.Bool("autoplay")}) {
-  (void)host;
+sdk::FieldList<ViewerSettings> ViewerSettings::Fields() {
+  using S = ViewerSettings;
+  using T = SceneStyle;
+  return sdk::Fields<S>(
+      sdk::Field("msaa", &S::msaa, {0, 16},
+                 "Multisample anti-aliasing samples per pixel (0 or 1: off); windows on a "
+                 "software rasteriser such as Mesa's llvmpipe, or without a multisampled visual, "
+                 "go without."),
+      sdk::Field("vsync", &S::vsync, "Wait for the display's refresh between window frames."),
+      sdk::Embed(&S::style,
+                 sdk::Fields<T>(
+                     sdk::Field("background", &T::background, "1", {0, 1},
+                                "Background colour, linear RGB in [0, 1]; it also tints the "
+                                "ambient light."),
+                     sdk::Field("sun", &T::sun, "1", {-1, 1},
+                                "Direction towards the sun, per component in [-1, 1] "
+                                "(normalised; must be non-zero)."),
+                     sdk::Field("grid", &T::grid, "Draw grid lines on planes."),
+                     sdk::Field("grid_spacing", &T::grid_spacing, "m", {1e-3, 1e6},
+                                "Distance between grid lines on planes."))),
+      sdk::Field("steps_per_frame", &S::steps_per_frame, {1, 100000},
+                 "World steps per drawn frame while playing (the starting playback speed)."),
+      sdk::Field("autoplay", &S::autoplay, "Start playing as soon as the window opens."));
 }
 
 Viewer::Viewer(const ViewerSettings& settings) : s_(settings) {

@@ -10,6 +10,7 @@
 #include <string_view>
 
 #include "choreo/sdk/renderer.h"
+#include "choreo/sdk/settings.h"
 #include "choreo/sdk/viewer.h"
 #include "gl_scene.h"
 
@@ -17,18 +18,22 @@ namespace choreo::render_gl {
 
 class OffscreenContext;
 
-/// Settings read from the factory's parameters.
+/// The factory's parameters (Fields() names, bounds and docs; defaults are the initialisers).
 struct ViewerSettings {
   int msaa = 4;              ///< samples per pixel; 0 or 1 turns multisampling off
   bool vsync = true;         ///< wait for the display's refresh between frames
   SceneStyle style;          ///< background, sun, grid
   int steps_per_frame = 10;  ///< world steps per drawn frame while playing
   bool autoplay = true;      ///< start playing when the window opens
+
+  /// The field table of the `viewer` factory.
+  static sdk::FieldList<ViewerSettings> Fields();
 };
 
 class Viewer final : public sdk::Renderer, public sdk::InteractiveViewer {
  public:
-  Viewer(const sdk::Params& params, sdk::Host& host);
+  using Settings = ViewerSettings;
+  Viewer(const ViewerSettings& settings, sdk::Host&) : Viewer(settings) {}
   /// Throws sdk::Error for a zero sun direction.
   explicit Viewer(const ViewerSettings& settings);
   ~Viewer() override;

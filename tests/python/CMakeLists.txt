@@ -6,7 +6,7 @@ set(env
   "CHOREO_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
   "CHOREO_BUILD_DIR=${CMAKE_BINARY_DIR}"
   "PYTHONDONTWRITEBYTECODE=1")
-foreach(suite scene_api cli bad_input render snake viewer characters)
+foreach(suite scene_api cli bad_input render snake viewer characters params)
   add_test(NAME python.${suite}
     COMMAND ${Python3_EXECUTABLE} -m unittest -v test_${suite}
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})

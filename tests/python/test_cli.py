@@ -67,9 +67,16 @@ class CliTest(TempDirMixin, unittest.TestCase):
         self.assertEqual(r.returncode, 0, r.stderr)
         ids = {f["id"]: f for f in json.loads(r.stdout)}
         self.assertIn("choreo.environments.ground", ids)
-        # the Python listing and the JSON listing describe the same factories and parameters
-        from_python = {p["id"]: [q["name"] for q in p["params"]] for p in choreo.plugins()}
-        self.assertEqual(from_python, {i: [q["name"] for q in f["params"]] for i, f in ids.items()})
+        # one serialiser: the Python listing equals the JSON listing whole, every field of every
+        # parameter of every shipped factory (they once disagreed on ENUM choices and OBJECT kinds)
+        self.assertEqual(choreo.plugins(), json.loads(r.stdout))
+        wave = {p["name"]: p for p in ids["choreo.spring_mesh.muscle_wave"]["params"]}
+        self.assertEqual(wave["gait"]["choices"], ["auto", "undulation", "rectilinear"])
+        self.assertEqual(wave["target"]["object_kind"], "simulator")
+        self.assertTrue(wave["target"]["required"])
+        self.assertEqual(wave["period"]["default"], 20)
+        worm = {p["name"]: p for p in ids["choreo.spring_mesh.worm"]["params"]}
+        self.assertEqual(worm["stiffness"]["default"], 0.5)  # the preset's, not the snake's 4
         r = run_choreo("plugins", "--describe", "choreo.particles.spring_chain")
         self.assertEqual(r.returncode, 0)
         self.assertIn("stiffness : real [N/m] = 100", r.stdout)

@@ -25,7 +25,8 @@ add_executable(choreo_unit_tests
   sdk/bvh_export_test.cc
   sdk/bvh_test.cc
   sdk/kinematics_test.cc
-  sdk/params_test.cc)
+  sdk/params_test.cc
+  sdk/settings_test.cc)
 target_link_libraries(choreo_unit_tests PRIVATE choreo::core choreo_conformance choreo_flags
   GTest::gtest_main GTest::gmock)
 target_include_directories(choreo_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
