@@ -5,6 +5,7 @@ set(CHOREO_SDK_HEADERS
   include/choreo/sdk/environment.h include/choreo/sdk/export.h include/choreo/sdk/geometry.h
   include/choreo/sdk/host.h include/choreo/sdk/integrator.h include/choreo/sdk/kinematics.h include/choreo/sdk/motion.h
   include/choreo/sdk/motion_filter.h include/choreo/sdk/object.h include/choreo/sdk/params.h
+  include/choreo/sdk/settings.h
   include/choreo/sdk/plugin.h include/choreo/sdk/plugin_abi.h include/choreo/sdk/renderer.h
   include/choreo/sdk/simulator.h include/choreo/sdk/state.h include/choreo/sdk/status.h
   include/choreo/sdk/version.h include/choreo/sdk/viewer.h)

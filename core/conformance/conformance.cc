@@ -191,6 +191,25 @@ std::string CheckParams(const FactoryInfo& f) {
     if (s.type == CHOREO_PARAM_ENUM && (!s.choices || !*s.choices)) {
       problems += "\n  enum parameter '" + name + "' has no choices";
     }
+    // records and tagged values need their parts, each documented like a parameter
+    const bool structured = s.type == CHOREO_PARAM_RECORD || s.type == CHOREO_PARAM_RECORD_LIST ||
+                            s.type == CHOREO_PARAM_TAGGED;
+    if (structured && (!s.children || s.child_count == 0)) {
+      problems += "\n  " + std::string(sdk::ParamTypeName(s.type)) + " parameter '" + name +
+                  "' declares no " + (s.type == CHOREO_PARAM_TAGGED ? "alternatives" : "fields");
+    }
+    for (uint32_t c = 0; structured && s.children && c < s.child_count; ++c) {
+      const ChoreoParamSpec& part = s.children[c];
+      const std::string at = name + "." + (part.name ? part.name : "(null)");
+      if (!IsSnakeCase(part.name)) problems += "\n  parameter '" + at + "' is not snake_case";
+      if (!part.doc || !*part.doc) problems += "\n  parameter '" + at + "' has no doc";
+      if (part.type == CHOREO_PARAM_REAL && (!part.unit || !*part.unit)) {
+        problems += "\n  real parameter '" + at + "' has no unit (use \"1\" when dimensionless)";
+      }
+    }
+    if ((s.rows.max != 0 && s.rows.min > s.rows.max) || (s.cols.max != 0 && s.cols.min > s.cols.max)) {
+      problems += "\n  parameter '" + name + "' has a minimum count above its maximum";
+    }
     if (s.flags & CHOREO_PARAM_REQUIRED) {
       required = true;
       continue;

@@ -60,7 +60,7 @@ sdk::FieldList<ArticulatedSettings> ArticulatedSettings::Fields() {
                                 "Spring past a joint limit (N/m on prismatic joints)."),
                      sdk::Field("limit_damping", &C::limit_damping, "N*m*s/rad", {0.0, 1e7},
                                 "Damper while past a joint limit (only against the outward "
-                                "motion).")))));
+                                "motion)."))));
 }
 
 ArticulatedCharacter::ArticulatedCharacter(const ArticulatedSettings& settings, sdk::Host& host)

@@ -23,14 +23,15 @@ class StructuredParamsTest(TempDirMixin, unittest.TestCase):
             "              keyframes=[{'time': 0}, {'time': 1.5, 'height': 2, 'ease': 'smooth'}],\n"
             "              heights=[[0, 1, 2], [3, 4, 5]],\n"
             "              shape={'polyline': [(0, 0, 0), (1, 0, 0)]})\n"
+            "world.run(until=0.01)\n"
             "print('PARAMS ' + json.dumps(h.params()))\n"
-            "print('SCHEMA ' + json.dumps(h.schema()))\n"
-            "world.run(until=0.01)\n")
+            "print('SCHEMA ' + json.dumps(h.schema()))\n")
         self.assertEqual(r.returncode, 0, r.stderr)
         lines = {line.split(" ", 1)[0]: json.loads(line.split(" ", 1)[1])
                  for line in r.stdout.splitlines() if line.startswith(("PARAMS ", "SCHEMA "))}
         p = lines["PARAMS"]
-        # every record has every field: the ones not given take the field's default
+        # after prepare, the validated values: every record has every field, the ones not given
+        # taking the field's default
         self.assertEqual(p["keyframes"], [{"time": 0.0, "height": 1.0, "ease": "linear"},
                                           {"time": 1.5, "height": 2.0, "ease": "smooth"}])
         # a grid whose rows are three long still is a grid

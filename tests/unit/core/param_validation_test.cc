@@ -213,7 +213,7 @@ TEST(ValidateValue, TaggedPicksTheAlternativeAndValidatesItsShape) {
 }
 
 TEST(ValidateValue, RecordRequiresFieldsWithoutDefaults) {
-  constexpr sdk::ParamSpec fields[] = {
+  static constexpr sdk::ParamSpec fields[] = {
       sdk::RequiredReal("mass", "kg", {0.0, 1e3}, "Mass."),
       sdk::Real("scale", "1", 1.0, {0.0, 10.0}, "Scale."),
   };
