@@ -14,8 +14,8 @@
 
 #include "choreo/core/param_validation.h"
 #include "choreo/core/plugin_registry.h"
-#include "choreo/core/schema_json.h"
 #include "choreo/core/scene_runtime.h"
+#include "choreo/core/schema_json.h"
 #include "choreo/core/world.h"
 #include "choreo/sdk/version.h"
 #include "conformance.h"

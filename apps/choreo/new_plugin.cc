@@ -99,7 +99,8 @@ class Bob final : public choreo::sdk::Simulator {
 }  // namespace @NAME@
 
 CHOREO_PLUGIN("@PLUGIN@", "0.1.0",
-              choreo::sdk::MakeFactory<@NAME@::Bob>("@FACTORY@", "A damped point mass on a spring"));
+              choreo::sdk::MakeFactory<@NAME@::Bob>("@FACTORY@",
+                                                    "A damped point mass on a spring"));
 )TPL"},
     {"controller", R"TPL(// @ID@: pushes every mass of a spring chain with a constant force (a starting point).
 #include <choreo/sdk/plugin.h>
@@ -266,7 +267,8 @@ class Scale final : public choreo::sdk::MotionFilter {
 }  // namespace @NAME@
 
 CHOREO_PLUGIN("@PLUGIN@", "0.1.0",
-              choreo::sdk::MakeFactory<@NAME@::Scale>("@FACTORY@", "Scales a motion's coordinates"));
+              choreo::sdk::MakeFactory<@NAME@::Scale>("@FACTORY@",
+                                                      "Scales a motion's coordinates"));
 )TPL"},
     {"renderer", R"TPL(// @ID@: draws sphere centres as dots seen from above (a starting point).
 #include <algorithm>

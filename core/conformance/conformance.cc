@@ -207,7 +207,8 @@ std::string CheckParams(const FactoryInfo& f) {
         problems += "\n  real parameter '" + at + "' has no unit (use \"1\" when dimensionless)";
       }
     }
-    if ((s.rows.max != 0 && s.rows.min > s.rows.max) || (s.cols.max != 0 && s.cols.min > s.cols.max)) {
+    if ((s.rows.max != 0 && s.rows.min > s.rows.max) ||
+        (s.cols.max != 0 && s.cols.min > s.cols.max)) {
       problems += "\n  parameter '" + name + "' has a minimum count above its maximum";
     }
     if (s.flags & CHOREO_PARAM_REQUIRED) {

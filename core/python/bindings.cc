@@ -10,8 +10,8 @@
 #include "choreo/core/detached.h"
 #include "choreo/core/param_validation.h"
 #include "choreo/core/plugin_registry.h"
-#include "choreo/core/schema_json.h"
 #include "choreo/core/scene_runtime.h"
+#include "choreo/core/schema_json.h"
 #include "choreo/core/world.h"
 #include "choreo/sdk/bvh.h"
 #include "choreo/sdk/version.h"
@@ -89,7 +89,8 @@ choreo::sdk::Value ToValue(const py::handle& h, const std::string& key) {
         }
         rows.push_back(std::move(numbers));
       } else {
-        throw SceneError("parameter '" + key + "': list element " + py::repr(item).cast<std::string>() +
+        throw SceneError("parameter '" + key + "': list element " +
+                         py::repr(item).cast<std::string>() +
                          " is not a number, a vector, a row of numbers or a dict");
       }
     }
@@ -177,7 +178,9 @@ using choreo::core::KindName;
 
 // the kernel's one JSON form of a schema, as Python objects, so that choreo.plugins() and
 // `choreo plugins --json` agree to the last field
-py::object FromJson(const std::string& text) { return py::module_::import("json").attr("loads")(text); }
+py::object FromJson(const std::string& text) {
+  return py::module_::import("json").attr("loads")(text);
+}
 
 class PyWorld {
  public:
@@ -217,7 +220,9 @@ PYBIND11_MODULE(_choreo, m) {
            })
       .def("use_integrator",
            [](PyWorld& self, const std::string& type, py::dict params, const std::string& file,
-              int line) { Check(self.w().UseIntegrator(type, ToValues(params), {file, line})); })
+              int line) {
+             Check(self.w().UseIntegrator(type, ToValues(params), {file, line}));
+           })
       .def("prepare", [](PyWorld& self) { Check(self.w().Prepare()); })
       .def("prepared", [](PyWorld& self) { return self.w().prepared(); })
       .def("step",
@@ -257,8 +262,8 @@ PYBIND11_MODULE(_choreo, m) {
       .def("schema",
            [](PyWorld& self, uint32_t i) {
              const auto schema = Take(self.w().Schema(i));
-             return FromJson(choreo::core::SchemaJson(schema.data(),
-                                                      static_cast<uint32_t>(schema.size())));
+             return FromJson(
+                 choreo::core::SchemaJson(schema.data(), static_cast<uint32_t>(schema.size())));
            })
       .def("probe_names", [](PyWorld& self, uint32_t i) { return self.w().ProbeNames(i); })
       .def("action_names", [](PyWorld& self, uint32_t i) { return self.w().ActionNames(i); })
@@ -281,8 +286,7 @@ PYBIND11_MODULE(_choreo, m) {
              Check(self.w().SetParam(i, name, ToValue(value, name)));
            })
       .def("snapshot", [](PyWorld& self) { return py::bytes(self.w().Snapshot()); })
-      .def("restore",
-           [](PyWorld& self, py::bytes b) { Check(self.w().Restore(std::string(b))); })
+      .def("restore", [](PyWorld& self, py::bytes b) { Check(self.w().Restore(std::string(b))); })
       .def("state_hash", [](PyWorld& self) { return self.w().StateHash(); })
       .def("record", [](PyWorld& self, const std::string& path,
                         int64_t every) { Check(self.w().Record(path, every)); })
@@ -340,7 +344,8 @@ PYBIND11_MODULE(_choreo, m) {
   });
 
   m.def("plugins", [] {
-    return FromJson(choreo::core::FactoriesJson(choreo::core::PluginRegistry::Global().Factories()));
+    return FromJson(
+        choreo::core::FactoriesJson(choreo::core::PluginRegistry::Global().Factories()));
   });
 
   m.def("run_options", [] {

@@ -62,7 +62,9 @@ std::string RangeText(const ChoreoParamSpec& spec) {
 }
 
 // "parameter 'keyframes'[2].time": where in a parameter a value sits
-std::string Label(const ChoreoParamSpec& spec) { return "parameter '" + std::string(spec.name) + "'"; }
+std::string Label(const ChoreoParamSpec& spec) {
+  return "parameter '" + std::string(spec.name) + "'";
+}
 
 std::string Head(const std::string& label, const sdk::Value& raw) {
   return label + " = " + sdk::FormatValue(raw);
@@ -102,15 +104,20 @@ std::string TypeNameOf(const sdk::Value& v) {
     case 7: return "list of reals";
     case 8: return "list of vec3";
     case 9: return "object";
-    case 10: return "dict";
-    case 11: return "list of dicts";
-    case 12: return "list of rows";
-    case 13: return "tagged value";
+    case 10:
+      return "dict";
+    case 11:
+      return "list of dicts";
+    case 12:
+      return "list of rows";
+    case 13:
+      return "tagged value";
   }
   return "value";
 }
 
-sdk::Status WrongType(const std::string& label, const sdk::Value& raw, const std::string& expected) {
+sdk::Status WrongType(const std::string& label, const sdk::Value& raw,
+                      const std::string& expected) {
   return sdk::Status::Error(Head(label, raw) + " has the wrong type: expected " + expected +
                             ", got " + TypeNameOf(raw));
 }
@@ -160,7 +167,8 @@ sdk::Result<sdk::Value> RowsValue(const std::vector<std::vector<double>>& rows) 
     if (rows[i].size() != grid.cols) {
       return sdk::Status::Error("row " + std::to_string(i) + " has " +
                                 std::to_string(rows[i].size()) + " numbers, row 0 has " +
-                                std::to_string(grid.cols) + " (a grid's rows must be equally long)");
+                                std::to_string(grid.cols) +
+                                " (a grid's rows must be equally long)");
     }
     grid.values.insert(grid.values.end(), rows[i].begin(), rows[i].end());
   }
@@ -183,7 +191,8 @@ sdk::Result<sdk::Value> ParseValueText(std::string_view text_in) {
     // a dict, Python-style: {'key': value, ...}
     if (text.back() != '}') return sdk::Status::Error("unbalanced braces in '" + text + "'");
     sdk::Record record;
-    for (const std::string& item : SplitTopLevel(std::string_view(text).substr(1, text.size() - 2))) {
+    for (const std::string& item :
+         SplitTopLevel(std::string_view(text).substr(1, text.size() - 2))) {
       size_t colon = item.find(':');
       if (colon == std::string::npos) {
         return sdk::Status::Error("expected key: value, got '" + item + "' in '" + text + "'");
@@ -258,19 +267,22 @@ sdk::Result<sdk::Value> ValidateAt(const ChoreoParamSpec& spec, const sdk::Value
 // the default of a schema entry, or of a record field, parsed and validated
 sdk::Result<sdk::Value> DefaultAt(const ChoreoParamSpec& spec, const std::string& label) {
   if (spec.flags & CHOREO_PARAM_REQUIRED) {
-    return sdk::Status::Error(label + " (" + sdk::ParamTypeName(spec.type) + ") is required: " +
-                              (spec.doc ? spec.doc : ""));
+    return sdk::Status::Error(label + " (" + sdk::ParamTypeName(spec.type) +
+                              ") is required: " + (spec.doc ? spec.doc : ""));
   }
   sdk::Value raw;
   if (spec.flags & CHOREO_PARAM_NUMERIC_DEFAULT) {
-    if (spec.type == CHOREO_PARAM_BOOL) raw = spec.default_number != 0.0;
-    else if (spec.type == CHOREO_PARAM_INT) raw = static_cast<int64_t>(spec.default_number);
-    else raw = spec.default_number;
+    if (spec.type == CHOREO_PARAM_BOOL)
+      raw = spec.default_number != 0.0;
+    else if (spec.type == CHOREO_PARAM_INT)
+      raw = static_cast<int64_t>(spec.default_number);
+    else
+      raw = spec.default_number;
   } else {
     auto parsed = ParseValueText(spec.default_text ? spec.default_text : "");
     if (!parsed.ok()) {
-      return sdk::Status::Error("default of " + label + " does not parse: " +
-                                parsed.status().message());
+      return sdk::Status::Error("default of " + label +
+                                " does not parse: " + parsed.status().message());
     }
     raw = parsed.value();
     // strings keep their text as written, whatever it looks like
@@ -361,7 +373,8 @@ sdk::Result<sdk::Value> ValidateAt(const ChoreoParamSpec& spec, const sdk::Value
       return raw;
     case CHOREO_PARAM_ENUM: {
       auto* s = std::get_if<std::string>(&raw);
-      if (!s) return WrongType(label, raw, std::string("one of ") + (spec.choices ? spec.choices : ""));
+      if (!s)
+        return WrongType(label, raw, std::string("one of ") + (spec.choices ? spec.choices : ""));
       std::vector<std::string> choices = SplitChoices(spec.choices);
       for (const std::string& ch : choices) {
         if (ch == *s) return raw;
@@ -376,7 +389,8 @@ sdk::Result<sdk::Value> ValidateAt(const ChoreoParamSpec& spec, const sdk::Value
       const size_t n = spec.type == CHOREO_PARAM_VEC2 ? 2 : 3;
       auto comps = AsRealList(raw);
       if (!comps || comps->size() != n) {
-        return WrongType(label, raw, n == 2 ? "a 2-vector such as (0, 1)" : "a 3-vector such as (0, 0, 1)");
+        return WrongType(label, raw,
+                         n == 2 ? "a 2-vector such as (0, 1)" : "a 3-vector such as (0, 0, 1)");
       }
       auto ok = CheckComponents(spec, label, raw, *comps);
       if (!ok.ok()) return ok.status();
@@ -447,8 +461,8 @@ sdk::Result<sdk::Value> ValidateAt(const ChoreoParamSpec& spec, const sdk::Value
         return WrongType(label, raw, "a grid (a list of equally long rows of numbers)");
       }
       if (!InExtent(spec.rows, grid.rows)) {
-        return sdk::Status::Error(label + " has " + std::to_string(grid.rows) +
-                                  " rows; expected " + ExtentText(spec.rows));
+        return sdk::Status::Error(label + " has " + std::to_string(grid.rows) + " rows; expected " +
+                                  ExtentText(spec.rows));
       }
       if (grid.rows > 0 && !InExtent(spec.cols, grid.cols)) {
         return sdk::Status::Error(label + " has " + std::to_string(grid.cols) +

@@ -27,10 +27,18 @@ std::string JsonString(const std::string& s) {
   std::string out = "\"";
   for (char c : s) {
     switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\t': out += "\\t"; break;
+      case '"':
+        out += "\\\"";
+        break;
+      case '\\':
+        out += "\\\\";
+        break;
+      case '\n':
+        out += "\\n";
+        break;
+      case '\t':
+        out += "\\t";
+        break;
       default:
         if (static_cast<unsigned char>(c) < 0x20) {
           char buf[8];
@@ -109,13 +117,14 @@ std::string ValueJson(const sdk::Value& value) {
 }
 
 std::string ParamSpecJson(const ChoreoParamSpec& s) {
-  std::string out = "{\"name\": " + JsonString(s.name) + ", \"type\": " +
-                    JsonString(sdk::ParamTypeName(s.type)) +
+  std::string out = "{\"name\": " + JsonString(s.name) +
+                    ", \"type\": " + JsonString(sdk::ParamTypeName(s.type)) +
                     ", \"unit\": " + JsonString(s.unit ? s.unit : "") +
                     ", \"doc\": " + JsonString(s.doc ? s.doc : "") +
                     ", \"live\": " + ((s.flags & CHOREO_PARAM_LIVE) ? "true" : "false") +
                     ", \"required\": " + ((s.flags & CHOREO_PARAM_REQUIRED) ? "true" : "false");
-  if (IsNumeric(s.type)) out += ", \"min\": " + JsonNumber(s.min) + ", \"max\": " + JsonNumber(s.max);
+  if (IsNumeric(s.type))
+    out += ", \"min\": " + JsonNumber(s.min) + ", \"max\": " + JsonNumber(s.max);
   if (s.type == CHOREO_PARAM_ENUM) {
     // the choices as an array, so no reader splits "a|b|c" itself
     out += ", \"choices\": [";
@@ -131,11 +140,13 @@ std::string ParamSpecJson(const ChoreoParamSpec& s) {
     }
     out += "]";
   }
-  if (s.type == CHOREO_PARAM_OBJECT) out += ", \"object_kind\": " + JsonString(s.choices ? s.choices : "");
+  if (s.type == CHOREO_PARAM_OBJECT)
+    out += ", \"object_kind\": " + JsonString(s.choices ? s.choices : "");
   if (s.type == CHOREO_PARAM_RECORD || s.type == CHOREO_PARAM_RECORD_LIST) {
     out += ", \"fields\": " + SchemaJson(s.children, s.child_count);
   }
-  if (s.type == CHOREO_PARAM_TAGGED) out += ", \"alternatives\": " + SchemaJson(s.children, s.child_count);
+  if (s.type == CHOREO_PARAM_TAGGED)
+    out += ", \"alternatives\": " + SchemaJson(s.children, s.child_count);
   if (s.type == CHOREO_PARAM_RECORD_LIST) out += ", \"count\": " + ExtentJson(s.rows);
   if (s.type == CHOREO_PARAM_GRID) {
     out += ", \"rows\": " + ExtentJson(s.rows) + ", \"cols\": " + ExtentJson(s.cols);
@@ -153,12 +164,18 @@ std::string SchemaJson(const ChoreoParamSpec* specs, uint32_t count) {
 
 const char* KindName(ChoreoKind kind) {
   switch (kind) {
-    case CHOREO_KIND_SIMULATOR: return "simulator";
-    case CHOREO_KIND_INTEGRATOR: return "integrator";
-    case CHOREO_KIND_CONTROLLER: return "controller";
-    case CHOREO_KIND_ENVIRONMENT: return "environment";
-    case CHOREO_KIND_MOTION_FILTER: return "motion_filter";
-    case CHOREO_KIND_RENDERER: return "renderer";
+    case CHOREO_KIND_SIMULATOR:
+      return "simulator";
+    case CHOREO_KIND_INTEGRATOR:
+      return "integrator";
+    case CHOREO_KIND_CONTROLLER:
+      return "controller";
+    case CHOREO_KIND_ENVIRONMENT:
+      return "environment";
+    case CHOREO_KIND_MOTION_FILTER:
+      return "motion_filter";
+    case CHOREO_KIND_RENDERER:
+      return "renderer";
   }
   return "unknown";
 }
@@ -167,8 +184,8 @@ std::string FactoryJson(const FactoryInfo& f) {
   const ChoreoFactory& fac = *f.factory;
   auto optional = [](const char* text) { return text ? JsonString(text) : std::string("null"); };
   return "{\"id\": " + JsonString(f.id) + ", \"kind\": " + JsonString(KindName(fac.kind)) +
-         ", \"plugin\": " + JsonString(f.plugin) + ", \"version\": " + JsonString(f.plugin_version) +
-         ", \"file\": " + JsonString(f.file) +
+         ", \"plugin\": " + JsonString(f.plugin) +
+         ", \"version\": " + JsonString(f.plugin_version) + ", \"file\": " + JsonString(f.file) +
          ", \"summary\": " + JsonString(fac.summary ? fac.summary : "") +
          ", \"params\": " + SchemaJson(fac.params, fac.param_count) +
          ", \"example\": " + optional(fac.example_params) +
@@ -177,7 +194,8 @@ std::string FactoryJson(const FactoryInfo& f) {
 
 std::string FactoriesJson(const std::vector<const FactoryInfo*>& factories) {
   std::string out = "[";
-  for (size_t i = 0; i < factories.size(); ++i) out += (i ? ",\n " : "") + FactoryJson(*factories[i]);
+  for (size_t i = 0; i < factories.size(); ++i)
+    out += (i ? ",\n " : "") + FactoryJson(*factories[i]);
   return out + "]";
 }
 

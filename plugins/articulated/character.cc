@@ -39,28 +39,28 @@ sdk::FieldList<ArticulatedSettings> ArticulatedSettings::Fields() {
   using C = ContactSettings;
   return sdk::Fields<S>(
       sdk::Embed(&S::character),
-      sdk::Embed(&S::contact,
-                 sdk::Fields<C>(
-                     sdk::Field("contact_stiffness", &C::stiffness, "N/m", {1.0, 1e9},
-                                "Normal and tangential spring of each contact point against a "
-                                "ground plane."),
-                     sdk::Field("contact_damping", &C::damping, "N*s/m", {0.0, 1e7},
-                                "Normal and tangential damper of each contact point."),
-                     sdk::Field("friction_scale", &C::friction_scale, "1", {0.0, 100.0},
-                                "Multiplies the plane's Coulomb friction coefficient.",
-                                CHOREO_PARAM_LIVE))),
+      sdk::Embed(
+          &S::contact,
+          sdk::Fields<C>(sdk::Field("contact_stiffness", &C::stiffness, "N/m", {1.0, 1e9},
+                                    "Normal and tangential spring of each contact point against a "
+                                    "ground plane."),
+                         sdk::Field("contact_damping", &C::damping, "N*s/m", {0.0, 1e7},
+                                    "Normal and tangential damper of each contact point."),
+                         sdk::Field("friction_scale", &C::friction_scale, "1", {0.0, 100.0},
+                                    "Multiplies the plane's Coulomb friction coefficient.",
+                                    CHOREO_PARAM_LIVE))),
       sdk::Field("joint_damping", &S::joint_damping, "N*m*s/rad", {0.0, 1e6},
                  "Viscous damping added to every joint's own (a limp ragdoll comes to rest with "
                  "~1)."),
-      sdk::Embed(&S::contact,
-                 sdk::Fields<C>(
-                     sdk::Field("joint_limits", &C::joint_limits,
-                                "Push joints back inside their limits with a stiff spring."),
-                     sdk::Field("limit_stiffness", &C::limit_stiffness, "N*m/rad", {0.0, 1e9},
-                                "Spring past a joint limit (N/m on prismatic joints)."),
-                     sdk::Field("limit_damping", &C::limit_damping, "N*m*s/rad", {0.0, 1e7},
-                                "Damper while past a joint limit (only against the outward "
-                                "motion)."))));
+      sdk::Embed(
+          &S::contact,
+          sdk::Fields<C>(sdk::Field("joint_limits", &C::joint_limits,
+                                    "Push joints back inside their limits with a stiff spring."),
+                         sdk::Field("limit_stiffness", &C::limit_stiffness, "N*m/rad", {0.0, 1e9},
+                                    "Spring past a joint limit (N/m on prismatic joints)."),
+                         sdk::Field("limit_damping", &C::limit_damping, "N*m*s/rad", {0.0, 1e7},
+                                    "Damper while past a joint limit (only against the outward "
+                                    "motion)."))));
 }
 
 ArticulatedCharacter::ArticulatedCharacter(const ArticulatedSettings& settings, sdk::Host& host)

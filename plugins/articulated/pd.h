@@ -14,12 +14,12 @@ namespace choreo::articulated {
 /// The parameters of choreo.articulated.pd (Fields() names, bounds and docs; defaults are the
 /// initialisers).
 struct PdSettings {
-  sdk::ObjectRef target;         ///< the character simulator driven (required)
-  double kp = 500.0;             ///< N·m/rad, every actuated velocity
-  double kd = 20.0;              ///< N·m·s/rad
-  std::vector<double> kp_list;   ///< per velocity (nv; empty = kp everywhere)
-  std::vector<double> kd_list;   ///< per velocity (nv; empty = kd everywhere)
-  std::vector<double> targets;   ///< q* (nq; empty = hold the pose at the first step)
+  sdk::ObjectRef target;        ///< the character simulator driven (required)
+  double kp = 500.0;            ///< N·m/rad, every actuated velocity
+  double kd = 20.0;             ///< N·m·s/rad
+  std::vector<double> kp_list;  ///< per velocity (nv; empty = kp everywhere)
+  std::vector<double> kd_list;  ///< per velocity (nv; empty = kd everywhere)
+  std::vector<double> targets;  ///< q* (nq; empty = hold the pose at the first step)
 
   /// The field table of the `pd` factory.
   static sdk::FieldList<PdSettings> Fields();

@@ -13,7 +13,8 @@ sdk::FieldList<GroundSettings> GroundSettings::Fields() {
       sdk::Field("friction", &S::friction, "1", {0.0, 100.0}, "Coulomb friction coefficient."),
       sdk::Field("restitution", &S::restitution, "1", {0.0, 1.0},
                  "Normal restitution (0: inelastic)."),
-      sdk::Field("extent", &S::extent, "m", {1e-3, 1e6}, "Side of the square drawn for the plane."));
+      sdk::Field("extent", &S::extent, "m", {1e-3, 1e6},
+                 "Side of the square drawn for the plane."));
 }
 
 Ground::Ground(const GroundSettings& settings, sdk::Host& host) : extent_(settings.extent) {

@@ -5,4 +5,5 @@
 using namespace choreo;
 CHOREO_PLUGIN("choreo.environments", "1.0.0",
               sdk::MakeFactory<environments::Ground>(
-                  "ground", "Infinite ground plane with friction, added to every world by default"));
+                  "ground",
+                  "Infinite ground plane with friction, added to every world by default"));

@@ -118,8 +118,7 @@ Field::Field(const FieldSettings& p, sdk::Host& host) : host_(&host), height_(p.
     const double start = p.row_start, end = p.row_end, pitch = p.pitch;
     const double offset = p.row_offset;
     for (int k = 0; start + pitch * k <= end + 1e-12; ++k) {
-      explicit_set.push_back({start + pitch * k, k % 2 == 0 ? -offset : offset,
-                              p.radius_min});
+      explicit_set.push_back({start + pitch * k, k % 2 == 0 ? -offset : offset, p.radius_min});
     }
   } else {
     const auto& centres = p.centres;
@@ -139,8 +138,8 @@ Field::Field(const FieldSettings& p, sdk::Host& host) : host_(&host), height_(p.
     if (Overlaps(c, pose, clearance)) {
       throw sdk::Error("obstacle " + std::to_string(i) + " at (" + Fmt(c.x) + ", " + Fmt(c.y) +
                        ") with radius " + Fmt(c.radius) +
-                       " overlaps the start pose of parameter 'clear_of' = '" +
-                       p.clear_of.name + "'; move it or shrink it");
+                       " overlaps the start pose of parameter 'clear_of' = '" + p.clear_of.name +
+                       "'; move it or shrink it");
     }
     cylinders_.push_back(c);
   }

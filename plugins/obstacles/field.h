@@ -5,9 +5,8 @@
 // the response.
 #pragma once
 
-#include <vector>
-
 #include <string>
+#include <vector>
 
 #include "choreo/sdk/environment.h"
 #include "choreo/sdk/settings.h"
@@ -28,15 +27,15 @@ struct FieldSettings {
   double gap = 3.0;               ///< least free distance between neighbours (random)
   glm::dvec2 region_min{-10.0, -20.0};
   glm::dvec2 region_max{60.0, 20.0};
-  double pitch = 3.5;             ///< centre spacing (grid, peg_row)
-  double row_start = -16.0;       ///< x of the first peg (peg_row)
-  double row_end = 80.0;          ///< largest x of a peg (peg_row)
-  double row_offset = 1.3;        ///< |y| of the pegs (peg_row)
-  std::vector<glm::dvec3> centres;      ///< list layout; z ignored
-  std::vector<double> radii{0.5};       ///< list layout: one for all, or one per centre
-  double height = 2.0;            ///< above the floor
-  sdk::ObjectRef clear_of;        ///< a creature whose start pose stays clear (optional)
-  double clearance = 0.0;         ///< extra free distance kept around that pose
+  double pitch = 3.5;               ///< centre spacing (grid, peg_row)
+  double row_start = -16.0;         ///< x of the first peg (peg_row)
+  double row_end = 80.0;            ///< largest x of a peg (peg_row)
+  double row_offset = 1.3;          ///< |y| of the pegs (peg_row)
+  std::vector<glm::dvec3> centres;  ///< list layout; z ignored
+  std::vector<double> radii{0.5};   ///< list layout: one for all, or one per centre
+  double height = 2.0;              ///< above the floor
+  sdk::ObjectRef clear_of;          ///< a creature whose start pose stays clear (optional)
+  double clearance = 0.0;           ///< extra free distance kept around that pose
 
   /// The field table of the `field` factory.
   static sdk::FieldList<FieldSettings> Fields();

@@ -31,7 +31,8 @@ class SpringChain final : public sdk::Simulator {
  public:
   using Settings = SpringChainSettings;
   /// Checks what the schema cannot (a non-zero direction, pinned indices below `masses`).
-  SpringChain(const SpringChainSettings& settings, sdk::Host& host) : SpringChain(settings, &host) {}
+  SpringChain(const SpringChainSettings& settings, sdk::Host& host)
+      : SpringChain(settings, &host) {}
   explicit SpringChain(const SpringChainSettings& settings, sdk::Host* host = nullptr);
 
   sdk::StateLayout Layout() const override;

@@ -177,7 +177,8 @@ sdk::FieldList<TracerSettings> TracerSettings::Fields() {
       sdk::Field("sky", &S::sky, "1", {0, 1},
                  "Sky colour, linear RGB: background and ambient light."),
       sdk::Field("grid", &S::grid, "Draw grid lines on planes."),
-      sdk::Field("grid_spacing", &S::grid_spacing, "m", {1e-3, 1e6}, "Distance between grid lines."),
+      sdk::Field("grid_spacing", &S::grid_spacing, "m", {1e-3, 1e6},
+                 "Distance between grid lines."),
       sdk::Field("threads", &S::threads, {0, 256},
                  "Render threads; 0 uses every core (the image does not depend on it)."));
 }

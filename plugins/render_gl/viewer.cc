@@ -685,17 +685,17 @@ sdk::FieldList<ViewerSettings> ViewerSettings::Fields() {
                  "software rasteriser such as Mesa's llvmpipe, or without a multisampled visual, "
                  "go without."),
       sdk::Field("vsync", &S::vsync, "Wait for the display's refresh between window frames."),
-      sdk::Embed(&S::style,
-                 sdk::Fields<T>(
-                     sdk::Field("background", &T::background, "1", {0, 1},
-                                "Background colour, linear RGB in [0, 1]; it also tints the "
-                                "ambient light."),
-                     sdk::Field("sun", &T::sun, "1", {-1, 1},
-                                "Direction towards the sun, per component in [-1, 1] "
-                                "(normalised; must be non-zero)."),
-                     sdk::Field("grid", &T::grid, "Draw grid lines on planes."),
-                     sdk::Field("grid_spacing", &T::grid_spacing, "m", {1e-3, 1e6},
-                                "Distance between grid lines on planes."))),
+      sdk::Embed(
+          &S::style,
+          sdk::Fields<T>(sdk::Field("background", &T::background, "1", {0, 1},
+                                    "Background colour, linear RGB in [0, 1]; it also tints the "
+                                    "ambient light."),
+                         sdk::Field("sun", &T::sun, "1", {-1, 1},
+                                    "Direction towards the sun, per component in [-1, 1] "
+                                    "(normalised; must be non-zero)."),
+                         sdk::Field("grid", &T::grid, "Draw grid lines on planes."),
+                         sdk::Field("grid_spacing", &T::grid_spacing, "m", {1e-3, 1e6},
+                                    "Distance between grid lines on planes."))),
       sdk::Field("steps_per_frame", &S::steps_per_frame, {1, 100000},
                  "World steps per drawn frame while playing (the starting playback speed)."),
       sdk::Field("autoplay", &S::autoplay, "Start playing as soon as the window opens."));

@@ -22,15 +22,13 @@ class Worm final : public SpringMesh {
 }  // namespace choreo::spring_mesh
 
 using namespace choreo;
-CHOREO_PLUGIN("choreo.spring_mesh", "1.0.0",
-              sdk::MakeFactory<spring_mesh::Snake>(
-                  "snake", "Pyramid spring-mesh snake (Stephas 1997) on a directional-friction floor",
-                  nullptr, "world dt=0.009 gravity=(0,0,-0.3)"),
-              sdk::MakeFactory<spring_mesh::Worm>(
-                  "worm", "Cube spring-mesh worm (Miller 1988, Stephas 1997)", nullptr,
-                  "world dt=0.03 gravity=(0,0,-0.05)"),
-              sdk::MakeFactory<spring_mesh::MuscleWave>(
-                  "muscle_wave",
-                  "Travelling muscle wave (rectilinear, undulation) with goal steering",
-                  "target=@snake",
-                  "world dt=0.009 gravity=(0,0,-0.3); snake=choreo.spring_mesh.snake"));
+CHOREO_PLUGIN(
+    "choreo.spring_mesh", "1.0.0",
+    sdk::MakeFactory<spring_mesh::Snake>(
+        "snake", "Pyramid spring-mesh snake (Stephas 1997) on a directional-friction floor",
+        nullptr, "world dt=0.009 gravity=(0,0,-0.3)"),
+    sdk::MakeFactory<spring_mesh::Worm>("worm", "Cube spring-mesh worm (Miller 1988, Stephas 1997)",
+                                        nullptr, "world dt=0.03 gravity=(0,0,-0.05)"),
+    sdk::MakeFactory<spring_mesh::MuscleWave>(
+        "muscle_wave", "Travelling muscle wave (rectilinear, undulation) with goal steering",
+        "target=@snake", "world dt=0.009 gravity=(0,0,-0.3); snake=choreo.spring_mesh.snake"));

@@ -112,7 +112,9 @@ constexpr sdk::ParamSpec kHeights =
     sdk::GridParam("heights", "m", {0.0, 5.0}, {1, 0}, {2, 2}, "Terrain heights.");
 constexpr sdk::ParamSpec kShape = sdk::TaggedParam("shape", kShapes, "{'circle': {}}", "Shape.");
 
-sdk::Record Rec(std::map<std::string, sdk::Value, std::less<>> fields) { return {std::move(fields)}; }
+sdk::Record Rec(std::map<std::string, sdk::Value, std::less<>> fields) {
+  return {std::move(fields)};
+}
 
 std::string ErrorOf(const ChoreoParamSpec& spec, const sdk::Value& raw) {
   auto v = ValidateValue(spec, raw);
@@ -135,9 +137,11 @@ TEST(ParseValueText, ReadsDictsListsOfDictsAndRows) {
   EXPECT_EQ(grid.cols, 2u);
   EXPECT_EQ(grid.At(1, 1), 3.5);
   // rows three long stay 3-vectors (a VEC3_LIST or an N x 3 grid takes them)
-  EXPECT_TRUE(std::holds_alternative<std::vector<glm::dvec3>>(ParseValueText("[[0, 1, 2]]").value()));
-  EXPECT_EQ(ParseValueText("[[0, 1], [2]]").status().message(),
-            "row 1 has 1 numbers, row 0 has 2 (a grid's rows must be equally long) in '[[0, 1], [2]]'");
+  EXPECT_TRUE(
+      std::holds_alternative<std::vector<glm::dvec3>>(ParseValueText("[[0, 1, 2]]").value()));
+  EXPECT_EQ(
+      ParseValueText("[[0, 1], [2]]").status().message(),
+      "row 1 has 1 numbers, row 0 has 2 (a grid's rows must be equally long) in '[[0, 1], [2]]'");
   EXPECT_FALSE(ParseValueText("{'time' 2}").ok());
 }
 
@@ -153,7 +157,7 @@ TEST(ValidateValue, RecordListFillsFieldDefaultsAndNamesIndexAndField) {
   ASSERT_EQ(out.size(), 2u);
   EXPECT_EQ(std::get<double>(out[0].Get("height")), 1.0);  // the field's default
   EXPECT_EQ(std::get<std::string>(out[0].Get("ease")), "linear");
-  EXPECT_EQ(std::get<double>(out[1].Get("time")), 1.0);    // an int taken as a real
+  EXPECT_EQ(std::get<double>(out[1].Get("time")), 1.0);  // an int taken as a real
   EXPECT_EQ(ErrorOf(kKeyframes, sdk::RecordList{Rec({{"tme", 0.0}})}),
             "parameter 'keyframes'[0] has no field 'tme'; did you mean 'time'?");
   EXPECT_EQ(ErrorOf(kKeyframes, sdk::RecordList{Rec({{"ease", std::string("smoth")}})}),
@@ -175,9 +179,11 @@ TEST(ValidateValue, GridChecksShapeAndEveryElement) {
   ASSERT_TRUE(ValidateValue(kHeights, g).ok());
   EXPECT_EQ(ErrorOf(kHeights, sdk::Grid{1, 3, {0, 0, 0}}),
             "parameter 'heights' has 3 columns; expected exactly 2");
-  EXPECT_EQ(ErrorOf(kHeights, std::vector<double>{}), "parameter 'heights' has 0 rows; expected at least 1");
+  EXPECT_EQ(ErrorOf(kHeights, std::vector<double>{}),
+            "parameter 'heights' has 0 rows; expected at least 1");
   // rows of three arrive as 3-vectors and make an N x 3 grid
-  constexpr sdk::ParamSpec wide = sdk::GridParam("wide", "m", sdk::kAnyReal, {0, 0}, {3, 3}, "Wide.");
+  constexpr sdk::ParamSpec wide =
+      sdk::GridParam("wide", "m", sdk::kAnyReal, {0, 0}, {3, 3}, "Wide.");
   auto v = ValidateValue(wide, std::vector<glm::dvec3>{{1, 2, 3}, {4, 5, 6}});
   ASSERT_TRUE(v.ok());
   EXPECT_EQ(std::get<sdk::Grid>(v.value()), (sdk::Grid{2, 3, {1, 2, 3, 4, 5, 6}}));
@@ -193,7 +199,8 @@ TEST(ValidateValue, TaggedPicksTheAlternativeAndValidatesItsShape) {
   EXPECT_EQ(t.tag, "circle");
   EXPECT_EQ(std::get<double>(std::get<sdk::Record>(t.value()).Get("radius")), 2.0);
   EXPECT_EQ(std::get<glm::dvec3>(std::get<sdk::Record>(t.value()).Get("center")), glm::dvec3(0.0));
-  auto p = ValidateValue(kShape, Rec({{"polyline", std::vector<glm::dvec3>{{0, 0, 0}, {1, 0, 0}}}}));
+  auto p =
+      ValidateValue(kShape, Rec({{"polyline", std::vector<glm::dvec3>{{0, 0, 0}, {1, 0, 0}}}}));
   ASSERT_TRUE(p.ok());
   EXPECT_EQ(std::get<std::vector<glm::dvec3>>(std::get<sdk::Tagged>(p.value()).value()).size(), 2u);
   EXPECT_EQ(ErrorOf(kShape, Rec({{"circle", Rec({{"radius", -1.0}})}})),
@@ -218,9 +225,11 @@ TEST(ValidateValue, RecordRequiresFieldsWithoutDefaults) {
       sdk::Real("scale", "1", 1.0, {0.0, 10.0}, "Scale."),
   };
   constexpr sdk::ParamSpec body = sdk::RecordParam("body", fields, "A body.", true);
-  EXPECT_EQ(ErrorOf(body, Rec({{"scale", 2.0}})), "parameter 'body'.mass (real) is required: Mass.");
-  EXPECT_EQ(ErrorOf(body, std::vector<double>{1.0}),
-            "parameter 'body' = [1] has the wrong type: expected a dict of fields, got list of reals");
+  EXPECT_EQ(ErrorOf(body, Rec({{"scale", 2.0}})),
+            "parameter 'body'.mass (real) is required: Mass.");
+  EXPECT_EQ(
+      ErrorOf(body, std::vector<double>{1.0}),
+      "parameter 'body' = [1] has the wrong type: expected a dict of fields, got list of reals");
   std::vector<std::string> problems;
   (void)ValidateParams(&body, 1, {}, problems);
   ASSERT_EQ(problems.size(), 1u);

@@ -44,8 +44,7 @@ struct Snake {
     return sdk::Fields<S>(
         sdk::Field("segments", &S::segments, {2, 256}, "Segments."),
         sdk::Field("stiffness", &S::stiffness, "N/m", {1e-9, 1e6}, "Stiffness.", CHOREO_PARAM_LIVE),
-        sdk::Field("floor", &S::floor, "Floor."),
-        sdk::Field("name", &S::name, "Name."),
+        sdk::Field("floor", &S::floor, "Floor."), sdk::Field("name", &S::name, "Name."),
         sdk::EnumField("gait", &S::gait, "auto|undulation|rectilinear", "Gait."),
         sdk::Field("origin", &S::origin, "m", kAnyReal, "Origin."),
         sdk::Field("pinned", &S::pinned, "1", {0.0, 100.0}, "Pinned."),
@@ -118,14 +117,14 @@ TEST(Read, FillsTheStructFromValidatedParameters) {
                                       {"scale", 3.0}});
   const Snake s = Read<Snake>(p, Worm());
   EXPECT_EQ(s.segments, 40);
-  EXPECT_EQ(s.stiffness, 0.5);       // the preset's default
-  EXPECT_EQ(s.gait, Gait::kAuto);    // choice i is enumerator i
+  EXPECT_EQ(s.stiffness, 0.5);     // the preset's default
+  EXPECT_EQ(s.gait, Gait::kAuto);  // choice i is enumerator i
   EXPECT_EQ(s.target.name, "chain");
   ASSERT_EQ(s.path.size(), 1u);
   EXPECT_EQ(std::get<double>(s.path[0].Get("t")), 2.0);
   EXPECT_EQ(std::get<glm::dvec3>(s.path[0].Get("p")), glm::dvec3(0.0));
   EXPECT_EQ(s.block.scale, 3.0);
-  EXPECT_EQ(s.not_a_parameter, 9);   // members without a field keep the preset's values
+  EXPECT_EQ(s.not_a_parameter, 9);  // members without a field keep the preset's values
 }
 
 TEST(SetLiveField, ChangesLiveFieldsOnly) {
@@ -140,7 +139,8 @@ TEST(SetLiveField, ChangesLiveFieldsOnly) {
 TEST(SchemaJson, WritesChoicesAsAnArrayAndStructuredTypesWithTheirParts) {
   const Schema schema = SchemaOf<Snake>();
   const std::string gait = core::ParamSpecJson(Find(schema, "gait"));
-  EXPECT_NE(gait.find("\"choices\": [\"auto\", \"undulation\", \"rectilinear\"]"), std::string::npos)
+  EXPECT_NE(gait.find("\"choices\": [\"auto\", \"undulation\", \"rectilinear\"]"),
+            std::string::npos)
       << gait;
   EXPECT_NE(gait.find("\"default\": \"undulation\""), std::string::npos) << gait;
   const std::string target = core::ParamSpecJson(Find(schema, "target"));
@@ -149,8 +149,9 @@ TEST(SchemaJson, WritesChoicesAsAnArrayAndStructuredTypesWithTheirParts) {
   EXPECT_NE(path.find("\"fields\": [{\"name\": \"t\""), std::string::npos) << path;
   EXPECT_NE(path.find("\"count\": {\"min\": 0, \"max\": 4}"), std::string::npos) << path;
   const std::string heights = core::ParamSpecJson(Find(schema, "heights"));
-  EXPECT_NE(heights.find("\"rows\": {\"min\": 1, \"max\": null}, \"cols\": {\"min\": 2, \"max\": 2}"),
-            std::string::npos)
+  EXPECT_NE(
+      heights.find("\"rows\": {\"min\": 1, \"max\": null}, \"cols\": {\"min\": 2, \"max\": 2}"),
+      std::string::npos)
       << heights;
   EXPECT_NE(heights.find("\"default\": [[0.5, 1.5]]"), std::string::npos) << heights;
 }

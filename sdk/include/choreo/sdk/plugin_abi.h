@@ -85,7 +85,7 @@ typedef enum ChoreoParamType {
   CHOREO_PARAM_OBJECT = 10,
   CHOREO_PARAM_RECORD = 11,      /* one record: named, typed fields (`children`) */
   CHOREO_PARAM_RECORD_LIST = 12, /* a list of records (keyframes, poses, control points) */
-  CHOREO_PARAM_GRID = 13,        /* a 2-D array of reals, row-major, shape checked (`rows`, `cols`) */
+  CHOREO_PARAM_GRID = 13,        /* a 2-D array of reals, row-major; shape in `rows` and `cols` */
   CHOREO_PARAM_TAGGED = 14       /* one of several named shapes (`children`: one per tag) */
   /* 15 is kept for MOTION (a choreo.Motion or a BVH path) once the SDK's Motion type exists. */
 } ChoreoParamType;
