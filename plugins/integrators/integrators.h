@@ -8,6 +8,7 @@
 #include <Eigen/Dense>
 
 #include "choreo/sdk/integrator.h"
+#include "choreo/sdk/settings.h"
 
 namespace choreo::integrators {
 
@@ -67,6 +68,16 @@ class Rk4 final : public sdk::Integrator {
   std::vector<double> q0_, v0_, qs_, vs_, kv_[4], ka_[4], vsum_;
 };
 
+/// The parameters of implicit Euler (Fields() names, bounds and docs).
+struct ImplicitEulerSettings {
+  int newton_iterations = 8;  ///< Newton iterations per step at most
+  double tolerance = 1e-12;   ///< m/s, stop when every velocity residual is below
+  int max_fd_size = 64;       ///< largest system solved with a finite-difference Jacobian
+
+  /// The field table of the `implicit_euler` factory.
+  static sdk::FieldList<ImplicitEulerSettings> Fields();
+};
+
 /// Backward Euler: solves v₁ = v₀ + h·a(q₀ ⊕ h·v₁, v₁) by Newton iterations using the
 /// simulator's sparse Jacobian, or finite differences for systems of at most `max_fd_size`
 /// velocities. First order, unconditionally stable on linear springs (numerically damped).
@@ -83,7 +94,8 @@ class Rk4 final : public sdk::Integrator {
 /// dense matrix and LU as members.
 class ImplicitEuler final : public sdk::Integrator {
  public:
-  ImplicitEuler(const sdk::Params& params, sdk::Host& host);
+  using Settings = ImplicitEulerSettings;
+  ImplicitEuler(const ImplicitEulerSettings& settings, sdk::Host& host);
   ~ImplicitEuler() override;
   int Order() const override { return 1; }
   sdk::Status Advance(const sdk::StepContext& ctx, sdk::Simulator& sim, sdk::StateView s,
