@@ -239,11 +239,11 @@ class CubicChain final : public sdk::Simulator {
   bool jacobian_;
 };
 
-sdk::Params ImplicitParams(int iterations, double tolerance) {
-  sdk::Params p = ImplicitParams(64);
-  p.Set("newton_iterations", int64_t{iterations});
-  p.Set("tolerance", tolerance);
-  return p;
+ImplicitEulerSettings ImplicitParams(int iterations, double tolerance) {
+  ImplicitEulerSettings s = ImplicitParams(64);
+  s.newton_iterations = iterations;
+  s.tolerance = tolerance;
+  return s;
 }
 
 struct ChainState {

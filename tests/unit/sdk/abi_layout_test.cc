@@ -88,6 +88,13 @@ std::string ActualLayout() {
   FIELD(ChoreoParamSpec, choices);
   FIELD(ChoreoParamSpec, doc);
   FIELD(ChoreoParamSpec, flags);
+  FIELD(ChoreoParamSpec, children);
+  FIELD(ChoreoParamSpec, child_count);
+  FIELD(ChoreoParamSpec, rows);
+  FIELD(ChoreoParamSpec, cols);
+  SIZE(ChoreoExtent);
+  FIELD(ChoreoExtent, min);
+  FIELD(ChoreoExtent, max);
   SIZE(ChoreoStatus);
   FIELD(ChoreoStatus, code);
   FIELD(ChoreoStatus, message);
