@@ -37,7 +37,7 @@ if(CHOREO_ENABLE_ASSERTS)
 endif()
 target_compile_definitions(choreo_sdk PRIVATE
   CHOREO_SDK_VERSION="${PROJECT_VERSION}"
-  CHOREO_BUILD_CONFIGURATION="$<CONFIG>, asserts $<IF:$<BOOL:${CHOREO_ENABLE_ASSERTS}>,on,off>, sanitizers $<IF:$<BOOL:${CHOREO_SANITIZE}>,on,off>, ${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}")
+  CHOREO_BUILD_CONFIGURATION="$<CONFIG>, asserts $<IF:$<BOOL:${CHOREO_ENABLE_ASSERTS}>,on,off>, sanitizers $<IF:$<BOOL:${CHOREO_SANITIZE}>,address+undefined,$<IF:$<BOOL:${CHOREO_SANITIZE_THREAD}>,thread,off>>, ${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}")
 
 # ---- the installed package: find_package(Choreo) + choreo_add_plugin() ----
 include(CMakePackageConfigHelpers)
