@@ -260,8 +260,9 @@ void Dynamics::JointTransform(const Link& l, const double* q, Eigen::Matrix3d& R
       T.R(b, b) = T.c, T.R(b, d) = -T.s, T.R(d, b) = T.s, T.R(d, d) = T.c;
       T.r = l.r_tree;
     } else {
-      Eigen::Matrix3d RJ;
-      Eigen::Vector3d rJ;
+      // JointTransform writes both; initialised only because GCC 12 cannot see that
+      Eigen::Matrix3d RJ = Eigen::Matrix3d::Identity();
+      Eigen::Vector3d rJ = Eigen::Vector3d::Zero();
       JointTransform(l, q, RJ, rJ);
       T.axis = -1;
       T.R.noalias() = l.R_tree * RJ;

@@ -159,8 +159,9 @@ TEST(ManifoldTest, JetDerivativesOfIntegrateAndDifferenceMatchFiniteDifferences)
         const double jet = out[r].v[static_cast<int>(c)];
         ASSERT_TRUE(std::isfinite(jet));
         EXPECT_NEAR(jet, (dp[r] - dm[r]) / (2 * h), 1e-6) << "row " << r << " column " << c;
-        if (same)
+        if (same) {
           EXPECT_NEAR(jet, r == c ? 1.0 / dt : 0.0, 1e-12) << "row " << r << " column " << c;
+        }
       }
     }
   }
