@@ -11,7 +11,13 @@ add_library(choreo_core SHARED
   src/scene_runtime.cc
   src/shape_queries.cc src/shape_queries.h
   src/thread_pool.cc src/thread_pool.h
-  src/world.cc
+  src/object_host.cc
+  src/world.cc src/world_impl.h
+  src/world_access.cc
+  src/world_build.cc
+  src/world_recording.cc
+  src/world_snapshot.cc
+  src/world_step.cc
   include/choreo/core/log.h include/choreo/core/param_validation.h
   include/choreo/core/plugin_registry.h include/choreo/core/scene_runtime.h
   include/choreo/core/world.h)
