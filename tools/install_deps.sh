@@ -4,7 +4,7 @@
 set -euo pipefail
 
 packages=(
-  build-essential cmake ninja-build ccache pkg-config git
+  build-essential cmake ninja-build ccache pkg-config git clang-format
   libglm-dev libeigen3-dev libsuitesparse-dev libceres-dev libmujoco-dev libmujoco-samples pybind11-dev python3-dev python3-numpy
   libgtest-dev libgmock-dev libbenchmark-dev libpng-dev
   libembree-dev ffmpeg

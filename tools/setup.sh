@@ -2,9 +2,10 @@
 # The project's set-up entry point (README's two commands):
 #   tools/setup.sh demo   install what is missing, build, run the showcase scene into out/
 #                         (recording, summary, video and still)
-#   tools/setup.sh test   install what is missing, build, run every test (unit, conformance,
-#                         golden, the conformance kit's leak check under AddressSanitizer, and
-#                         the kernel's tests under ThreadSanitizer)
+#   tools/setup.sh test   install what is missing, check the format (tools/check_format.sh),
+#                         build, run every test (unit, conformance, golden, the conformance
+#                         kit's leak check under AddressSanitizer, and the kernel's tests under
+#                         ThreadSanitizer)
 # Works on a fresh Debian 12 machine as root. Idempotent; the build is incremental (ccache).
 set -euo pipefail
 
@@ -37,6 +38,8 @@ case "$mode" in
     ;;
   test)
     bash tools/install_deps.sh
+    echo "== format check (clang-format)"
+    bash tools/check_format.sh
     build release
     echo "== tests (release: unit, conformance, golden)"
     ctest --preset all

@@ -85,11 +85,13 @@ sdk::Status World::ApplyAction(uint32_t index, const std::string& action,
     std::vector<double> q(impl_->View(e).q.begin(), impl_->View(e).q.end());
     std::vector<double> v(impl_->View(e).v.begin(), impl_->View(e).v.end());
     std::vector<double> aux(impl_->View(e).aux.begin(), impl_->View(e).aux.end());
-    ok = Guarded("object " + e.Describe(), ("action '" + action + "'").c_str(),
-                 [&] { return a.apply(sdk::StateView{q, v, aux}, args); });
+    ok = Guarded("object " + e.Describe(), ("action '" + action + "'").c_str(), [&] {
+      return a.apply(sdk::StateView{q, v, aux}, args);
+    });
     if (!ok.ok()) {
-      return ok.message().rfind("object ", 0) == 0 ? ok
-                                                     : sdk::Status::Error("object " + e.Describe() + ": " + ok.message());
+      return ok.message().rfind("object ", 0) == 0
+                 ? ok
+                 : sdk::Status::Error("object " + e.Describe() + ": " + ok.message());
     }
     sdk::StateView state = impl_->View(e);
     std::copy(q.begin(), q.end(), state.q.begin());

@@ -1,9 +1,9 @@
 // Building a world: validation of every object in one pass, creation in scene order, the state
 // layout, Prepare and the plan of controller waves.
-#include "world_impl.h"
-
 #include <cmath>
 #include <set>
+
+#include "world_impl.h"
 
 namespace choreo::core {
 
@@ -44,7 +44,8 @@ sdk::Status World::Impl::Validate(std::vector<std::string>& report) {
         if (ref.name.empty() && ref.index == sdk::ObjectRef::kUnresolved) continue;  // optional
         auto idx = ResolveRef(ref);
         if (!idx.ok()) {
-          problems.push_back("parameter '" + std::string(spec.name) + "': " + idx.status().message());
+          problems.push_back("parameter '" + std::string(spec.name) +
+                             "': " + idx.status().message());
           continue;
         }
         ref.index = idx.value();
@@ -103,8 +104,8 @@ sdk::Status World::Impl::CreateObjects() {
   for (uint32_t i = 0; i < entries.size(); ++i) {
     Entry& e = entries[i];
     e.host = std::make_unique<ObjectHost>(this, geometry.get(), i);
-    ChoreoCreateArgs args{sizeof(ChoreoCreateArgs), &e.params, static_cast<sdk::Host*>(e.host.get()),
-                          e.name.c_str()};
+    ChoreoCreateArgs args{sizeof(ChoreoCreateArgs), &e.params,
+                          static_cast<sdk::Host*>(e.host.get()), e.name.c_str()};
     ChoreoStatus status{};
     void* made = nullptr;
     sdk::Status called = Guarded("object " + e.Describe(), "create",
@@ -121,7 +122,8 @@ sdk::Status World::Impl::CreateObjects() {
       const FactoryInfo* integ = registry->Find(id).value();
       const auto& raw = e.integrator_id.empty() ? settings.integrator_params : e.integrator_raw;
       std::vector<std::string> unused;
-      sdk::Params ip = ValidateParams(integ->factory->params, integ->factory->param_count, raw, unused);
+      sdk::Params ip =
+          ValidateParams(integ->factory->params, integ->factory->param_count, raw, unused);
       ChoreoCreateArgs iargs{sizeof(ChoreoCreateArgs), &ip, static_cast<sdk::Host*>(e.host.get()),
                              e.name.c_str()};
       void* im = nullptr;
@@ -129,8 +131,8 @@ sdk::Status World::Impl::CreateObjects() {
                        [&] { im = integ->factory->create(&iargs, &status); });
       if (!called.ok()) return sdk::Status::Error(e.where.Prefix() + called.message());
       if (!im || status.code != 0) {
-        return sdk::Status::Error(e.where.Prefix() + "integrator '" + id + "' for " +
-                                  e.Describe() + ": create failed: " + status.message);
+        return sdk::Status::Error(e.where.Prefix() + "integrator '" + id + "' for " + e.Describe() +
+                                  ": create failed: " + status.message);
       }
       e.integrator = {static_cast<sdk::Object*>(im), integ->factory};
     }
@@ -218,8 +220,8 @@ sdk::Result<std::unique_ptr<World>> World::Create(WorldSettings settings,
 }
 
 sdk::Result<ObjectHandle> World::Add(const std::string& type_id, const std::string& name,
-                                     std::map<std::string, sdk::Value> params,
-                                     SourceLocation where, const std::string& integrator,
+                                     std::map<std::string, sdk::Value> params, SourceLocation where,
+                                     const std::string& integrator,
                                      std::map<std::string, sdk::Value> integrator_params) {
   if (impl_->prepared) {
     return sdk::Status::Error(where.Prefix() + "cannot add '" + type_id +
@@ -253,7 +255,8 @@ sdk::Result<ObjectHandle> World::Add(const std::string& type_id, const std::stri
 sdk::Status World::UseIntegrator(const std::string& type_id,
                                  std::map<std::string, sdk::Value> params, SourceLocation where) {
   if (impl_->prepared) {
-    return sdk::Status::Error(where.Prefix() + "cannot change the integrator after the world started");
+    return sdk::Status::Error(where.Prefix() +
+                              "cannot change the integrator after the world started");
   }
   impl_->settings.integrator = type_id;
   impl_->settings.integrator_params = std::move(params);
@@ -332,16 +335,15 @@ sdk::Status World::Prepare() {
                                     out.shape = {3};
                                   },
                                   true});
-        e.iface.actions.push_back({"set_q", "Sets all nq coordinates.",
-                                   [](sdk::StateView s, std::span<const double> a) {
-                                     if (a.size() != s.q.size()) {
-                                       return sdk::Status::Error(
-                                           "set_q expects " + std::to_string(s.q.size()) +
+        e.iface.actions.push_back(
+            {"set_q", "Sets all nq coordinates.", [](sdk::StateView s, std::span<const double> a) {
+               if (a.size() != s.q.size()) {
+                 return sdk::Status::Error("set_q expects " + std::to_string(s.q.size()) +
                                            " values, got " + std::to_string(a.size()));
-                                     }
-                                     std::copy(a.begin(), a.end(), s.q.begin());
-                                     return sdk::Status::Ok();
-                                   }});
+               }
+               std::copy(a.begin(), a.end(), s.q.begin());
+               return sdk::Status::Ok();
+             }});
         e.iface.actions.push_back({"set_qdot", "Sets all nv velocities.",
                                    [](sdk::StateView s, std::span<const double> a) {
                                      if (a.size() != s.v.size()) {
@@ -393,7 +395,8 @@ void World::Impl::PlanControllerWaves() {
       }
     }
     auto reads = [](const Entry& x, uint32_t i) {
-      return std::find(x.declared_reads.begin(), x.declared_reads.end(), i) != x.declared_reads.end();
+      return std::find(x.declared_reads.begin(), x.declared_reads.end(), i) !=
+             x.declared_reads.end();
     };
     return reads(a, bi) || reads(b, ai);
   };

@@ -28,19 +28,24 @@
 
 namespace choreo::core {
 
-
 inline constexpr const char* kGroundId = "choreo.environments.ground";
 // a state value beyond this is treated as an explosion, as a NaN would be
 inline constexpr double kExplosionBound = 1e12;
 
 inline const char* KindName(ChoreoKind kind) {
   switch (kind) {
-    case CHOREO_KIND_SIMULATOR: return "simulator";
-    case CHOREO_KIND_INTEGRATOR: return "integrator";
-    case CHOREO_KIND_CONTROLLER: return "controller";
-    case CHOREO_KIND_ENVIRONMENT: return "environment";
-    case CHOREO_KIND_MOTION_FILTER: return "motion_filter";
-    case CHOREO_KIND_RENDERER: return "renderer";
+    case CHOREO_KIND_SIMULATOR:
+      return "simulator";
+    case CHOREO_KIND_INTEGRATOR:
+      return "integrator";
+    case CHOREO_KIND_CONTROLLER:
+      return "controller";
+    case CHOREO_KIND_ENVIRONMENT:
+      return "environment";
+    case CHOREO_KIND_MOTION_FILTER:
+      return "motion_filter";
+    case CHOREO_KIND_RENDERER:
+      return "renderer";
   }
   return "object";
 }
@@ -106,7 +111,6 @@ sdk::Status Guarded(const Who& who, const Call& call, F&& fn, int64_t step = -1)
 
 // which phase of a step runs: decides which StateOf reads are allowed (WorldAccess rules)
 enum class Phase { kBetweenSteps, kControllers, kSimulators };
-
 
 // ---- per-object bookkeeping ----
 
@@ -204,7 +208,7 @@ struct World::Impl : public sdk::PrepareContext {
   double next_frame_time = 0.0;
   sdk::Status frame_error = sdk::Status::Ok();
   World::View view;
-  uint32_t preparing = 0;  // index of the object inside Prepare (for BindCommand)
+  uint32_t preparing = 0;                // index of the object inside Prepare (for BindCommand)
   std::vector<std::string> step_errors;  // one per simulator, filled by worker threads
   // numerical trouble: one slot per object for the step in flight (each written by its
   // simulator's worker only), merged after the simulator phase into the run totals
@@ -249,7 +253,8 @@ struct World::Impl : public sdk::PrepareContext {
     const Entry& e = entries[i.value()];
     if (!e.info || e.kind() != CHOREO_KIND_SIMULATOR) {
       return sdk::Status::Error("object " + e.Describe() + " is " +
-                                Article(e.info ? KindName(e.kind()) : "object") + ", not a simulator");
+                                Article(e.info ? KindName(e.kind()) : "object") +
+                                ", not a simulator");
     }
     return e.simulator();
   }
@@ -283,8 +288,8 @@ struct World::Impl : public sdk::PrepareContext {
       return sdk::CommandBinding{static_cast<uint32_t>(binder.bound.size() - 1), e.slots[s].size};
     }
     return sdk::Status::Error("simulator " + e.Describe() + " has no command slot '" +
-                              std::string(slot) + "'; its slots: " +
-                              (names.empty() ? "(none)" : names));
+                              std::string(slot) +
+                              "'; its slots: " + (names.empty() ? "(none)" : names));
   }
 
   sdk::Result<uint32_t> ResolveRef(const sdk::ObjectRef& ref) const {

@@ -1,7 +1,7 @@
 // Snapshots (opaque bytes of every state array) and the state hash.
-#include "world_impl.h"
-
 #include <cstring>
+
+#include "world_impl.h"
 
 namespace choreo::core {
 
@@ -39,7 +39,8 @@ sdk::Status World::Restore(const std::string& bytes) {
   if (bytes.size() < header || std::memcmp(bytes.data(), kSnapshotMagic, 8) != 0) {
     return sdk::Status::Error("restore: these bytes are not a Choreo snapshot");
   }
-  if (std::memcmp(bytes.data() + 8, fresh.data() + 8, 8 + 32) != 0 || bytes.size() != fresh.size()) {
+  if (std::memcmp(bytes.data() + 8, fresh.data() + 8, 8 + 32) != 0 ||
+      bytes.size() != fresh.size()) {
     return sdk::Status::Error(
         "restore: the snapshot was taken from a different scene (objects, types or state sizes "
         "differ)");

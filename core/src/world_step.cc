@@ -1,7 +1,5 @@
 // Stepping a world: the phases of one step, the read rules between objects, the NaN guard, step
 // reports, frames and runs.
-#include "world_impl.h"
-
 #include <unistd.h>
 
 #include <chrono>
@@ -9,6 +7,8 @@
 #include <cstdio>
 #include <cstring>
 #include <sstream>
+
+#include "world_impl.h"
 
 namespace choreo::core {
 
@@ -22,8 +22,9 @@ bool World::Impl::CheckRead(uint32_t reader, uint32_t index) {
   if (phase == Phase::kControllers && kind == CHOREO_KIND_CONTROLLER &&
       std::find(r.declared_reads.begin(), r.declared_reads.end(), index) ==
           r.declared_reads.end()) {
-    rule = "controllers may read another controller's state only after declaring it with "
-           "PrepareContext::IndexOf in Prepare, which orders the two";
+    rule =
+        "controllers may read another controller's state only after declaring it with "
+        "PrepareContext::IndexOf in Prepare, which orders the two";
   } else if (phase == Phase::kSimulators && kind == CHOREO_KIND_SIMULATOR) {
     rule = "simulators advance in parallel, so one may not read another's state during a step";
   }
@@ -31,8 +32,8 @@ bool World::Impl::CheckRead(uint32_t reader, uint32_t index) {
   if (!step_errors[reader].empty()) return false;
   // only the reader's own thread writes its slot
   step_errors[reader] = std::string(KindName(r.kind())) + " " + r.Describe() +
-                        " read the state of " + KindName(kind) + " " + t.Describe() +
-                        " at step " + std::to_string(step) + ": " + rule +
+                        " read the state of " + KindName(kind) + " " + t.Describe() + " at step " +
+                        std::to_string(step) + ": " + rule +
                         " (docs/architecture.md, Threads); the run stopped";
   return false;
 }
@@ -66,10 +67,11 @@ sdk::Status World::Impl::CheckFinite(const Entry& e) {
       if (!std::isfinite(values[k]) || std::fabs(values[k]) > kExplosionBound) {
         std::ostringstream m;
         m.precision(17);
-        m << "simulator " << e.Describe() << " produced " << (std::isfinite(values[k]) ? "an exploding" : "a non-finite")
-          << " value at step " << step << " (t = " << time << " s): " << what << "[" << k
-          << "] = " << values[k] << "; the run stopped and everything recorded up to step "
-          << step << " is kept\nhint: reduce dt (now " << settings.dt
+        m << "simulator " << e.Describe() << " produced "
+          << (std::isfinite(values[k]) ? "an exploding" : "a non-finite") << " value at step "
+          << step << " (t = " << time << " s): " << what << "[" << k << "] = " << values[k]
+          << "; the run stopped and everything recorded up to step " << step
+          << " is kept\nhint: reduce dt (now " << settings.dt
           << " s) or check the simulator's parameters";
         return sdk::Status::Error(m.str());
       }
@@ -93,9 +95,9 @@ sdk::Status World::Impl::RunEnvironments(const sdk::StepContext& base) {
     sdk::StepContext ctx = base;
     ctx.host = e.host.get();
     ctx.world = e.access.get();
-    sdk::Status ok = Guarded([&] { return "environment " + e.Describe(); }, "ApplyEdits", [&] {
-      static_cast<sdk::Environment*>(e.owned.object)->ApplyEdits(ctx, View(e));
-    }, step);
+    sdk::Status ok = Guarded(
+        [&] { return "environment " + e.Describe(); }, "ApplyEdits",
+        [&] { static_cast<sdk::Environment*>(e.owned.object)->ApplyEdits(ctx, View(e)); }, step);
     if (!ok.ok()) return ok;
   }
   return sdk::Status::Ok();
@@ -110,7 +112,8 @@ sdk::Status World::Impl::RunControllers(const sdk::StepContext& base) {
     Entry& e = entries[i];
     for (size_t s = 0; s < e.slots.size(); ++s) {
       if (e.slots[s].additive && !e.slot_writers[s].empty()) {
-        std::fill_n(cmd.begin() + static_cast<long>(e.cmd_off + e.slot_offsets[s]), e.slots[s].size, 0.0);
+        std::fill_n(cmd.begin() + static_cast<long>(e.cmd_off + e.slot_offsets[s]), e.slots[s].size,
+                    0.0);
       }
     }
   }
@@ -121,9 +124,12 @@ sdk::Status World::Impl::RunControllers(const sdk::StepContext& base) {
       sdk::StepContext ctx = base;
       ctx.host = e.host.get();
       ctx.world = e.access.get();
-      sdk::Status ok = Guarded([&] { return "controller " + e.Describe(); }, "Compute", [&] {
-        static_cast<sdk::Controller*>(e.owned.object)->Compute(ctx, View(e), e.commands());
-      }, step);
+      sdk::Status ok = Guarded(
+          [&] { return "controller " + e.Describe(); }, "Compute",
+          [&] {
+            static_cast<sdk::Controller*>(e.owned.object)->Compute(ctx, View(e), e.commands());
+          },
+          step);
       if (!ok.ok()) step_errors[wave[k]] = ok.message();
     });
   }
@@ -158,34 +164,37 @@ void World::Impl::AdvanceSimulator(const sdk::StepContext& base, uint32_t index)
   ctx.report = &step_reports[index];
   sdk::Simulator* sim = e.simulator();
   std::string integrator_error;
-  sdk::Status ok = Guarded([&] { return "simulator " + e.Describe(); }, "its step", [&] {
-    sdk::StateView state = View(e);
-    std::span<const double> commands = Commands(e);
-    if (sim->SelfIntegrating()) {
-      sim->Step(ctx, state, commands);
-      return;
-    }
-    // the state before the step, for Project, copied only for simulators that read it
-    thread_local std::vector<double> before;
-    const bool keep_before = sim->NeedsStateBeforeStep();
-    if (keep_before) {
-      before.assign(state.q.begin(), state.q.end());
-      before.insert(before.end(), state.v.begin(), state.v.end());
-    }
-    sdk::Status advanced = static_cast<sdk::Integrator*>(e.integrator.object)
-                               ->Advance(ctx, *sim, state, commands, settings.dt);
-    if (!advanced.ok()) {
-      integrator_error = advanced.message();
-      return;
-    }
-    sdk::ConstStateView prior;
-    if (keep_before) {
-      prior = sdk::ConstStateView(std::span<const double>(before.data(), state.q.size()),
-                                  std::span<const double>(before.data() + state.q.size(), state.v.size()),
-                                  state.aux);
-    }
-    sim->Project(ctx, prior, state);
-  }, step);
+  sdk::Status ok = Guarded(
+      [&] { return "simulator " + e.Describe(); }, "its step",
+      [&] {
+        sdk::StateView state = View(e);
+        std::span<const double> commands = Commands(e);
+        if (sim->SelfIntegrating()) {
+          sim->Step(ctx, state, commands);
+          return;
+        }
+        // the state before the step, for Project, copied only for simulators that read it
+        thread_local std::vector<double> before;
+        const bool keep_before = sim->NeedsStateBeforeStep();
+        if (keep_before) {
+          before.assign(state.q.begin(), state.q.end());
+          before.insert(before.end(), state.v.begin(), state.v.end());
+        }
+        sdk::Status advanced = static_cast<sdk::Integrator*>(e.integrator.object)
+                                   ->Advance(ctx, *sim, state, commands, settings.dt);
+        if (!advanced.ok()) {
+          integrator_error = advanced.message();
+          return;
+        }
+        sdk::ConstStateView prior;
+        if (keep_before) {
+          prior = sdk::ConstStateView(
+              std::span<const double>(before.data(), state.q.size()),
+              std::span<const double>(before.data() + state.q.size(), state.v.size()), state.aux);
+        }
+        sim->Project(ctx, prior, state);
+      },
+      step);
   if (!ok.ok()) {
     step_errors[index] = ok.message();
     return;
@@ -262,7 +271,8 @@ void World::Impl::MergeStepReports() {
          (r.newton_iterations == 1 ? "" : "s") + ", tolerance " + sdk::FormatValue(r.tolerance) +
          "; the step kept the last iterate\nhint: raise newton_iterations (now " +
          std::to_string(r.max_iterations) + "), loosen tolerance or lower dt (now " +
-         sdk::FormatValue(settings.dt) + " s); this is logged once per simulator, "
+         sdk::FormatValue(settings.dt) +
+         " s); this is logged once per simulator, "
          "step_report() counts every step");
   }
 }
@@ -271,7 +281,8 @@ void World::Impl::MaybeFrame(World& self) {
   if (!frame_fn || time + 0.5 * settings.dt < next_frame_time) return;
   next_frame_time += frame_interval;
   // frames are a view of the world: a failing one is dropped, the simulation goes on
-  sdk::Status ok = Guarded("the frame callback", "a frame", [&] { return frame_fn(self); }, step);
+  sdk::Status ok = Guarded(
+      "the frame callback", "a frame", [&] { return frame_fn(self); }, step);
   if (!ok.ok()) {
     frame_error = ok;
     frame_fn = nullptr;
@@ -321,7 +332,8 @@ sdk::Status World::RunUntil(double until, const ProgressFn& progress) {
   p.until = until;
   const double dt = impl_->settings.dt;
   // the number of steps is fixed up front so the end time does not depend on rounding drift
-  const int64_t total = std::max<int64_t>(0, static_cast<int64_t>(std::llround((until - impl_->time) / dt)));
+  const int64_t total =
+      std::max<int64_t>(0, static_cast<int64_t>(std::llround((until - impl_->time) / dt)));
   impl_->MaybeFrame(*this);  // a run of no steps still shows its first frame
   for (int64_t k = 0; k < total; ++k) {
     ok = Step(1);

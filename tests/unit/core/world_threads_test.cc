@@ -3,11 +3,10 @@
 // break the rules stop the run, every plugin call is guarded (an int thrown on a worker thread is
 // reported with its object and step), abilities are checked casts, handles carry generations.
 // CI also runs this file under ThreadSanitizer (the `tsan` preset).
-#include "choreo/core/world.h"
-
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "choreo/core/world.h"
 #include "choreo/sdk/character_interface.h"
 #include "choreo/sdk/plugin.h"
 
@@ -109,7 +108,9 @@ class Follower final : public sdk::Controller {
 class Binder final : public sdk::Environment {
  public:
   Binder(const sdk::Params& p, sdk::Host&) : target_(p.Object("target")) {}
-  sdk::Status Prepare(sdk::PrepareContext& scene) override { return scene.BindCommand(target_, "force").status(); }
+  sdk::Status Prepare(sdk::PrepareContext& scene) override {
+    return scene.BindCommand(target_, "force").status();
+  }
 
  private:
   sdk::ObjectRef target_;
@@ -133,14 +134,19 @@ const ChoreoFactory kFactories[] = {
     sdk::MakeFactory<Follower>("follower", kFollowerParams, "Copies a counter"),
     sdk::MakeFactory<Binder>("binder", kTargetParams, "Binds a slot from an environment"),
 };
-const ChoreoPluginDescriptor kDescriptor = {CHOREO_ABI_VERSION, sizeof(ChoreoPluginDescriptor),
-                                            CHOREO_BUILD_TAG, "choreo_test.threads", "1.0.0",
-                                            kFactories, 5};
+const ChoreoPluginDescriptor kDescriptor = {CHOREO_ABI_VERSION,
+                                            sizeof(ChoreoPluginDescriptor),
+                                            CHOREO_BUILD_TAG,
+                                            "choreo_test.threads",
+                                            "1.0.0",
+                                            kFactories,
+                                            5};
 
 PluginRegistry& Registry() {
   static PluginRegistry* reg = [] {
     auto* r = new PluginRegistry();
-    r->LoadSearchPath({CHOREO_BUILD_PLUGIN_DIR, std::string(CHOREO_TEST_PLUGIN_DIR) + "/faulty.so"});
+    r->LoadSearchPath(
+        {CHOREO_BUILD_PLUGIN_DIR, std::string(CHOREO_TEST_PLUGIN_DIR) + "/faulty.so"});
     (void)r->RegisterBuiltin(&kDescriptor, "<world_threads_test>");
     return r;
   }();
@@ -206,11 +212,12 @@ TEST(WorldThreads, AnUndeclaredReadOfAnotherControllerStopsTheRun) {
                  {{"target", Ref("b")}, {"leader", Ref("c")}, {"declare", false}}, {});
     sdk::Status s = w->Step(3);
     ASSERT_FALSE(s.ok());
-    EXPECT_THAT(s.message(), HasSubstr("controller 'f' (choreo_test.threads.follower, plugin 1.0.0) "
-                                       "read the state of controller 'c' (choreo_test.threads."
-                                       "counter, plugin 1.0.0) at step 0: controllers may read "
-                                       "another controller's state only after declaring it with "
-                                       "PrepareContext::IndexOf"));
+    EXPECT_THAT(s.message(),
+                HasSubstr("controller 'f' (choreo_test.threads.follower, plugin 1.0.0) "
+                          "read the state of controller 'c' (choreo_test.threads."
+                          "counter, plugin 1.0.0) at step 0: controllers may read "
+                          "another controller's state only after declaring it with "
+                          "PrepareContext::IndexOf"));
     EXPECT_EQ(w->step_count(), 0);
   }
 }
@@ -221,8 +228,9 @@ TEST(WorldThreads, ASimulatorReadingAnotherSimulatorStopsTheRun) {
   (void)w->Add("choreo_test.threads.peeker", "p", {{"other", Ref("a")}}, {});
   sdk::Status s = w->Step(1);
   ASSERT_FALSE(s.ok());
-  EXPECT_THAT(s.message(), HasSubstr("simulator 'p' (choreo_test.threads.peeker, plugin 1.0.0) read "
-                                     "the state of simulator 'a'"));
+  EXPECT_THAT(s.message(),
+              HasSubstr("simulator 'p' (choreo_test.threads.peeker, plugin 1.0.0) read "
+                        "the state of simulator 'a'"));
   EXPECT_THAT(s.message(), HasSubstr("simulators advance in parallel"));
 }
 
@@ -238,13 +246,15 @@ TEST(WorldThreads, OnlyControllersBindCommandSlots) {
 
 TEST(WorldThreads, AnIntThrownOnAWorkerIsReportedWithItsObjectAndStep) {
   auto w = MakeWorld(2);
-  for (int k = 0; k < 3; ++k) (void)w->Add("choreo_test.threads.line", "a" + std::to_string(k), {}, {});
+  for (int k = 0; k < 3; ++k)
+    (void)w->Add("choreo_test.threads.line", "a" + std::to_string(k), {}, {});
   (void)w->Add("choreo_test.faulty.throw_int", "bad", {{"throw_after", 0.105}}, {});
   sdk::Status s = w->Step(100);
   ASSERT_FALSE(s.ok());
-  EXPECT_THAT(s.message(), HasSubstr("simulator 'bad' (choreo_test.faulty.throw_int, plugin 0.0.1): "
-                                     "its step threw at step 11 an exception not derived from "
-                                     "std::exception"));
+  EXPECT_THAT(s.message(),
+              HasSubstr("simulator 'bad' (choreo_test.faulty.throw_int, plugin 0.0.1): "
+                        "its step threw at step 11 an exception not derived from "
+                        "std::exception"));
   EXPECT_EQ(w->step_count(), 11);
   // the world keeps its state and refuses to step on
   EXPECT_FALSE(w->Step(1).ok());

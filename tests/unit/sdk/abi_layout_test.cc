@@ -6,12 +6,12 @@
 // Virtual slots are read from pointers to member functions under the Itanium C++ ABI (GCC and
 // Clang on Linux), where a pointer to a virtual member holds 1 + its byte offset in the vtable.
 // The count of an interface's slots is the slot of a function that a derived class adds first.
+#include <gtest/gtest.h>
+
 #include <cstddef>
 #include <cstring>
 #include <sstream>
 #include <string>
-
-#include <gtest/gtest.h>
 
 #include "choreo/sdk/character_interface.h"
 #include "choreo/sdk/controller.h"
@@ -42,9 +42,9 @@ long Slot(M member) {
 
 // derived classes whose first added virtual sits right after the interface's last slot, and which
 // may name the interface's protected members
-#define CHOREO_SLOT_COUNTER(Base)         \
-  struct Base##Count : Base {             \
-    virtual void ChoreoAbiSentinel() {}   \
+#define CHOREO_SLOT_COUNTER(Base)       \
+  struct Base##Count : Base {           \
+    virtual void ChoreoAbiSentinel() {} \
   };
 CHOREO_SLOT_COUNTER(Object)
 CHOREO_SLOT_COUNTER(Simulator)
