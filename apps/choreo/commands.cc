@@ -7,8 +7,12 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <functional>
 #include <iostream>
+#include <memory>
+#include <optional>
 #include <sstream>
+#include <vector>
 
 #include <pybind11/embed.h>
 
@@ -84,10 +88,9 @@ using core::JsonString;
 
 // a JSON summary of every world the scene made: time, steps, hash, each simulator's centre of mass
 // and step report (not-converged steps, Newton iterations, worst residual)
-std::string Summary(double wall_seconds) {
+std::string Summary(double wall_seconds, const std::vector<std::shared_ptr<core::World>>& worlds) {
   std::ostringstream s;
   s << "{\n  \"wall_seconds\": " << JsonNumber(wall_seconds) << ",\n  \"worlds\": [";
-  const auto& worlds = core::SceneRuntime::Get().worlds;
   for (size_t w = 0; w < worlds.size(); ++w) {
     core::World& world = *worlds[w];
     s << (w ? "," : "") << "\n    {\"time\": " << JsonNumber(world.time())
@@ -172,6 +175,85 @@ bool ExecScript(const std::string& path, const Args& script_args) {
   }
 }
 
+// How `choreo run`, `check` or `view` runs a script, from its command line.
+struct RunOptions {
+  std::optional<double> until;        // --until: replaces every run(until=...) target
+  std::optional<std::string> record;  // --record: recording path for the first world
+  int64_t record_every = 1;           // steps between recorded frames with --record
+  bool check_only = false;            // `choreo check` and `choreo view`: prepare, never step
+  bool progress = true;               // show progress on a terminal
+};
+
+// The app's side of the scene runtime: it applies the command line to the worlds the script
+// builds, and keeps them (strongly: the summary, `check` and `view` read them after the script
+// ends, even those the script dropped) until Release(). Installed only while a script runs
+// under the app, so a scene imported from plain Python sees none of this.
+class ScriptHost final : public core::SceneHost {
+ public:
+  explicit ScriptHost(const RunOptions& options) : options_(options) {
+    core::SceneRuntime::Get().host = this;
+  }
+  ~ScriptHost() override {
+    if (core::SceneRuntime::Get().host == this) core::SceneRuntime::Get().host = nullptr;
+  }
+  ScriptHost(const ScriptHost&) = delete;
+  ScriptHost& operator=(const ScriptHost&) = delete;
+
+  // called with the first world the script creates (the renderer attaches to it)
+  std::function<void(core::World&)> on_first_world;
+
+  void WorldCreated(const std::shared_ptr<core::World>& world) override {
+    worlds_.push_back(world);
+    if (worlds_.size() == 1 && on_first_world) on_first_world(*world);
+  }
+
+  sdk::Status BeforeStepping(core::World& world, core::SteppingRequest& request) override {
+    stepped_ = true;
+    if (options_.check_only) {
+      request.skip = true;
+      return sdk::Status::Ok();
+    }
+    if (request.until && options_.until) request.until = options_.until;
+    request.progress = request.progress && options_.progress;
+    // --record F: the first world records from its first step, whether or not the script asked
+    if (options_.record && IsFirst(world) && !recording_started_) {
+      recording_started_ = true;
+      return world.Record(*options_.record, options_.record_every);
+    }
+    return sdk::Status::Ok();
+  }
+
+  sdk::Status BeforeRecord(core::World& world, core::RecordRequest& request) override {
+    if (options_.check_only) {
+      request.skip = true;
+    } else if (options_.record && IsFirst(world)) {
+      // the host's path wins for the first world; a second record() call reopens the same file,
+      // as the script asked
+      request.path = *options_.record;
+      request.every = options_.record_every;
+      recording_started_ = true;
+    }
+    return sdk::Status::Ok();
+  }
+
+  // the worlds the script created, in order
+  const std::vector<std::shared_ptr<core::World>>& worlds() const { return worlds_; }
+  // whether the script called run() or step() on any world
+  bool stepped() const { return stepped_; }
+  // destroys the worlds (closing their recordings) while the plugins are still loaded
+  void Release() { worlds_.clear(); }
+
+ private:
+  bool IsFirst(const core::World& world) const {
+    return !worlds_.empty() && worlds_.front().get() == &world;
+  }
+
+  RunOptions options_;
+  std::vector<std::shared_ptr<core::World>> worlds_;
+  bool stepped_ = false;
+  bool recording_started_ = false;
+};
+
 }  // namespace
 
 int Usage(const std::string& problem) {
@@ -189,7 +271,7 @@ int VersionCommand() {
 }
 
 int RunCommand(const Args& args, bool check_only) {
-  core::SceneRunOptions options;
+  RunOptions options;
   options.check_only = check_only;
   std::string scene, summary_path;
   Args script_args;
@@ -267,8 +349,7 @@ int RunCommand(const Args& args, bool check_only) {
     std::cerr << "error: scene '" << scene << "' does not exist\n";
     return kSceneError;
   }
-  core::SceneRuntime& runtime = core::SceneRuntime::Get();
-  runtime.options = options;
+  ScriptHost host(options);
   // every render option is checked before the scene runs, so a typo costs no simulation
   std::unique_ptr<RenderOutput> output;
   if (rendering && !check_only) {
@@ -278,10 +359,7 @@ int RunCommand(const Args& args, bool check_only) {
       return kUsageError;
     }
     output = std::move(made).value();
-    runtime.on_world_created = [&output, attached = false](core::World& world) mutable {
-      if (!attached) output->Attach(world);
-      attached = true;
-    };
+    host.on_first_world = [&output](core::World& world) { output->Attach(world); };
   }
   const auto start = std::chrono::steady_clock::now();
   bool ok;
@@ -292,8 +370,9 @@ int RunCommand(const Args& args, bool check_only) {
     PyConfig_SetString(&config, &config.program_name, L"" CHOREO_PYTHON_EXECUTABLE);
     py::scoped_interpreter interpreter(&config);
     ok = ExecScript(scene, script_args);
-    if (ok && runtime.stepped.empty() && !runtime.worlds.empty()) {
-      core::World& first = *runtime.worlds.front();
+    const auto& worlds = host.worlds();
+    if (ok && !host.stepped() && !worlds.empty()) {
+      core::World& first = *worlds.front();
       sdk::Status status = sdk::Status::Ok();
       if (check_only) {
         status = first.Prepare();
@@ -309,17 +388,17 @@ int RunCommand(const Args& args, bool check_only) {
       }
     }
     if (check_only && ok) {
-      for (const auto& w : runtime.worlds) {
+      for (const auto& w : worlds) {
         sdk::Status status = w->Prepare();
         if (!status.ok()) {
           std::cerr << "error: " << status.message() << "\n";
           ok = false;
         }
       }
-      if (ok) std::cout << "scene '" << scene << "' is valid (" << runtime.worlds.size() << " world(s))\n";
+      if (ok) std::cout << "scene '" << scene << "' is valid (" << worlds.size() << " world(s))\n";
     }
     if (output) {
-      const core::World* first = runtime.worlds.empty() ? nullptr : runtime.worlds.front().get();
+      const core::World* first = worlds.empty() ? nullptr : worlds.front().get();
       sdk::Status done = output->Finish();
       if (first && !first->frame_error().ok()) {
         std::cerr << "error: rendering failed: " << first->frame_error().message()
@@ -334,7 +413,6 @@ int RunCommand(const Args& args, bool check_only) {
                   << "x" << render.height << ")" << (render.still.empty() ? "" : " and " + render.still)
                   << "\n";
       }
-      runtime.on_world_created = nullptr;
     }
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (!summary_path.empty()) {
@@ -343,12 +421,11 @@ int RunCommand(const Args& args, bool check_only) {
         std::cerr << "error: cannot write summary '" << summary_path << "'\n";
         ok = false;
       } else {
-        out << Summary(wall);
+        out << Summary(wall, worlds);
       }
     }
     // recordings are closed (and worlds destroyed) while the plugins are still loaded
-    runtime.stepped.clear();
-    runtime.worlds.clear();
+    host.Release();
   }
   return ok ? 0 : kSceneError;
 }
@@ -395,9 +472,9 @@ int ViewCommand(const Args& args) {
   }
   view.title = "choreo view " + scene;
   // the script builds the scene (its run() calls only prepare); the viewer then drives it
-  core::SceneRuntime& runtime = core::SceneRuntime::Get();
-  runtime.options = core::SceneRunOptions{};
-  runtime.options.check_only = true;
+  RunOptions options;
+  options.check_only = true;
+  ScriptHost host(options);
   bool ok;
   {
     PyConfig config;
@@ -405,12 +482,12 @@ int ViewCommand(const Args& args) {
     PyConfig_SetString(&config, &config.program_name, L"" CHOREO_PYTHON_EXECUTABLE);
     py::scoped_interpreter interpreter(&config);
     ok = ExecScript(scene, {});
-    if (ok && runtime.worlds.empty()) {
+    if (ok && host.worlds().empty()) {
       std::cerr << "error: the scene made no world to view\n";
       ok = false;
     }
     if (ok) {
-      core::World& world = *runtime.worlds.front();
+      core::World& world = *host.worlds().front();
       sdk::Status status = world.Prepare();
       auto made = status.ok() ? core::DetachedObject::Create(*factory.value(), {}, "viewer")
                               : sdk::Result<std::unique_ptr<core::DetachedObject>>(status);
@@ -428,8 +505,7 @@ int ViewCommand(const Args& args) {
         ok = false;
       }
     }
-    runtime.stepped.clear();
-    runtime.worlds.clear();
+    host.Release();
   }
   return ok ? 0 : kSceneError;
 }

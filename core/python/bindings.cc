@@ -195,10 +195,10 @@ class PyWorld {
     s.ground = ground;
     s.where = {std::move(file), line};
     world_ = std::shared_ptr<World>(Take(World::Create(std::move(s))).release());
-    auto& runtime = choreo::core::SceneRuntime::Get();
-    runtime.worlds.push_back(world_);
-    if (runtime.on_world_created) runtime.on_world_created(*world_);
+    if (auto* host = Host()) host->WorldCreated(world_);
   }
+  // the host app running this script, if any; plain `import choreo` has none
+  static choreo::core::SceneHost* Host() { return choreo::core::SceneRuntime::Get().host; }
   World& w() { return *world_; }
   std::shared_ptr<World> world_;
 };
@@ -227,18 +227,24 @@ PYBIND11_MODULE(_choreo, m) {
       .def("prepared", [](PyWorld& self) { return self.w().prepared(); })
       .def("step",
            [](PyWorld& self, int64_t n) {
+             Check(self.w().Prepare());
+             choreo::core::SteppingRequest request;
+             if (auto* host = PyWorld::Host()) Check(host->BeforeStepping(self.w(), request));
+             if (request.skip) return;
              py::gil_scoped_release release;
              Check(self.w().Step(n));
            })
       .def("run",
            [](PyWorld& self, double until, bool progress) {
-             choreo::core::SceneRuntime::Get().stepped.push_back(&self.w());
-             choreo::core::ProgressFn fn = progress ? choreo::core::TerminalProgress() : nullptr;
+             Check(self.w().Prepare());
+             choreo::core::SteppingRequest request{.until = until, .progress = progress};
+             if (auto* host = PyWorld::Host()) Check(host->BeforeStepping(self.w(), request));
+             if (request.skip) return;
+             choreo::core::ProgressFn fn =
+                 request.progress ? choreo::core::TerminalProgress() : nullptr;
              py::gil_scoped_release release;
-             Check(self.w().RunUntil(until, fn));
+             Check(self.w().RunUntil(request.until.value_or(until), fn));
            })
-      .def("mark_stepped",
-           [](PyWorld& self) { choreo::core::SceneRuntime::Get().stepped.push_back(&self.w()); })
       .def("time", [](PyWorld& self) { return self.w().time(); })
       .def("step_count", [](PyWorld& self) { return self.w().step_count(); })
       .def("dt", [](PyWorld& self) { return self.w().settings().dt; })
@@ -318,8 +324,13 @@ PYBIND11_MODULE(_choreo, m) {
       .def("snapshot", [](PyWorld& self) { return py::bytes(self.w().Snapshot()); })
       .def("restore", [](PyWorld& self, py::bytes b) { Check(self.w().Restore(std::string(b))); })
       .def("state_hash", [](PyWorld& self) { return self.w().StateHash(); })
-      .def("record", [](PyWorld& self, const std::string& path,
-                        int64_t every) { Check(self.w().Record(path, every)); })
+      .def("record",
+           [](PyWorld& self, const std::string& path, int64_t every) {
+             choreo::core::RecordRequest request{.path = path, .every = every};
+             if (auto* host = PyWorld::Host()) Check(host->BeforeRecord(self.w(), request));
+             Check(request.skip ? self.w().Prepare()
+                                : self.w().Record(request.path, request.every));
+           })
       .def("stop_recording", [](PyWorld& self) { self.w().StopRecording(); })
       .def("set_view",
            [](PyWorld& self, std::optional<std::vector<double>> eye,
@@ -376,17 +387,6 @@ PYBIND11_MODULE(_choreo, m) {
   m.def("plugins", [] {
     return FromJson(
         choreo::core::FactoriesJson(choreo::core::PluginRegistry::Global().Factories()));
-  });
-
-  m.def("run_options", [] {
-    const auto& o = choreo::core::SceneRuntime::Get().options;
-    py::dict d;
-    d["until"] = o.until ? py::object(py::float_(*o.until)) : py::object(py::none());
-    d["record"] = o.record ? py::object(py::str(*o.record)) : py::object(py::none());
-    d["record_every"] = o.record_every;
-    d["check_only"] = o.check_only;
-    d["progress"] = o.progress;
-    return d;
   });
 
   m.attr("ABI_VERSION") = CHOREO_ABI_VERSION;

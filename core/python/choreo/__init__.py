@@ -179,12 +179,8 @@ class World:
 
     def __init__(self, dt=0.001, gravity=(0.0, 0.0, -9.81), threads=1, seed=0, ground=True):
         file, line = _caller()
-        self._options = _choreo.run_options()
         self._w = _choreo._World(float(dt), [float(g) for g in gravity], int(threads), int(seed),
                                  ground is not None and ground is not False, file, line)
-        self._recording_started = False
-        self._first = len(_WORLDS) == 0
-        _WORLDS.append(self)
 
     # ---- building ----
 
@@ -216,32 +212,13 @@ class World:
         """Validates the scene and creates its objects without stepping."""
         self._w.prepare()
 
-    def _before_stepping(self):
-        self._w.prepare()
-        rec = self._options.get("record")
-        if rec and self._first and not self._recording_started:
-            self._w.record(rec, int(self._options.get("record_every", 1)))
-            self._recording_started = True
-
     def run(self, until):
-        """Steps until simulated time `until` (s). `choreo run --until T` replaces the target."""
-        if self._options.get("check_only"):
-            self._w.prepare()
-            self._w.mark_stepped()
-            return
-        if self._options.get("until") is not None:
-            until = self._options["until"]
-        self._before_stepping()
-        self._w.run(float(until), bool(self._options.get("progress", True)))
+        """Steps until simulated time `until` (s). `choreo run --until T` replaces the target;
+        `choreo check` and `choreo view` only prepare the world."""
+        self._w.run(float(until), True)
 
     def step(self, n=1):
-        """Takes `n` steps."""
-        if self._options.get("check_only"):
-            self._w.prepare()
-            self._w.mark_stepped()
-            return
-        self._before_stepping()
-        self._w.mark_stepped()
+        """Takes `n` steps (`choreo check` and `choreo view` only prepare the world)."""
         self._w.step(int(n))
 
     @property
@@ -312,17 +289,7 @@ class World:
     def record(self, path, every=1):
         """Records every `every` steps to `path` (append-only; survives a crash). With
         `choreo run --record F` the host's path wins for the first world."""
-        if self._first and self._options.get("record") and not self._options.get("check_only"):
-            path = self._options["record"]
-            every = int(self._options.get("record_every", every) or every)
-            self._recording_started = True
-        if self._options.get("check_only"):
-            self._w.prepare()
-            return
         self._w.record(_os.fspath(path), int(every))
-
-
-_WORLDS = []
 
 
 def load(path):

@@ -1,39 +1,64 @@
-// SceneRuntime: what the host app tells the scene scripts it runs (through the Python module,
-// which shares this library with the app), and what they leave behind for it.
+// SceneRuntime: the hook through which a host app (`choreo run`, `check`, `view`) shapes the
+// worlds of the scene scripts it runs. The Python module shares this library with the app; a
+// script imported from plain Python finds no host, so its worlds do exactly what it says.
 #pragma once
 
-#include <functional>
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <string>
-#include <vector>
 
 #include "choreo/core/world.h"
+#include "choreo/sdk/status.h"
 
 namespace choreo::core {
 
-/// How `choreo run` / `choreo check` runs a script. The Python module reads these when a world
-/// is created and when World.run() is called; plain `import choreo` sees the defaults.
-struct SceneRunOptions {
-  std::optional<double> until;        ///< --until: replaces every run(until=...) target
-  std::optional<std::string> record;  ///< --record: recording path for the first world
-  int64_t record_every = 1;           ///< steps between recorded frames with --record
-  bool check_only = false;            ///< `choreo check`: prepare but never step
-  bool progress = true;               ///< show progress on a terminal
+/// A script asking a world to advance: World.run(until) or World.step(n).
+struct SteppingRequest {
+  /// run(): the target time (s), which the host may replace; step(): nullopt.
+  std::optional<double> until;
+  /// run(): whether to show progress on a terminal; the host may turn it off.
+  bool progress = true;
+  /// Set by the host to leave the world where it is (already prepared, so still validated).
+  bool skip = false;
 };
 
-/// Process-wide state of the scene runtime.
+/// A script asking a world to record: World.record(path, every).
+struct RecordRequest {
+  std::string path;   ///< recording file; the host may replace it
+  int64_t every = 1;  ///< steps between frames; the host may replace it
+  bool skip = false;  ///< set by the host to record nothing (the world is prepared instead)
+};
+
+/// What a host app does to the worlds a script builds. Every hook is called by the Python module
+/// on the script's thread, with the GIL held, and must not keep `World&` beyond the call; a host
+/// that needs a world later keeps the shared_ptr given to WorldCreated (strong: the host keeps it
+/// alive; weak: the script's references decide).
+class SceneHost {
+ public:
+  virtual ~SceneHost() = default;
+  /// Called right after the script creates `world`, before anything is added to it.
+  virtual void WorldCreated(const std::shared_ptr<World>& world) { (void)world; }
+  /// Called after the world is prepared and before it steps. An error status is raised in the
+  /// script as a SceneError.
+  virtual sdk::Status BeforeStepping(World& world, SteppingRequest& request) {
+    (void)world, (void)request;
+    return sdk::Status::Ok();
+  }
+  /// Called before the world starts a recording the script asked for.
+  virtual sdk::Status BeforeRecord(World& world, RecordRequest& request) {
+    (void)world, (void)request;
+    return sdk::Status::Ok();
+  }
+};
+
+/// Process-wide link between the host app and the Python module. It holds no world.
 class SceneRuntime {
  public:
   static SceneRuntime& Get();
-  SceneRunOptions options;
-  /// Worlds the script created, in order (kept alive for the host app after the script ends).
-  std::vector<std::shared_ptr<World>> worlds;
-  /// Worlds on which the script called run() or step().
-  std::vector<World*> stepped;
-  /// Called by the Python module for each world a script creates (the host app attaches its
-  /// renderer to the first one).
-  std::function<void(World&)> on_world_created;
+  /// The host running the current script, or null (plain `import choreo`). Not owned: the host
+  /// installs itself before it runs a script and removes itself before it is destroyed.
+  SceneHost* host = nullptr;
 };
 
 }  // namespace choreo::core
