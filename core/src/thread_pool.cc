@@ -11,6 +11,9 @@ ThreadPool::~ThreadPool() {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     stop_ = true;
+    // ends a worker's spin at once: a world dropped right after it stepped is joined in
+    // microseconds, not after the whole spin (tens of milliseconds on a busy machine)
+    ++generation_;
   }
   wake_.notify_all();
   for (std::thread& t : workers_) t.join();

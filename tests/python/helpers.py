@@ -35,3 +35,23 @@ class TempDirMixin:
 
     def tearDown(self):
         self._tmp.cleanup()
+
+
+def two_world_scene(directory):
+    """Writes a scene with two worlds that each record to a file of their own and step (the
+    first 20 steps with a frame every 2, the second 5 steps with a frame every step); returns
+    (scene path, first world's recording, second world's recording)."""
+    first = os.path.join(directory, "first.chrec")
+    second = os.path.join(directory, "second.chrec")
+    scene = write_scene(directory, f"""import choreo
+a = choreo.World(dt=0.01, ground=None)
+a.add('choreo.particles.spring_chain', name='a')
+a.record({first!r}, every=2)
+a.run(until=0.2)
+b = choreo.World(dt=0.01, ground=None)
+b.add('choreo.particles.spring_chain', name='b')
+b.record({second!r})
+b.step(5)
+print('steps', a.step_count, b.step_count)
+""", name="two_worlds.py")
+    return scene, first, second

@@ -9,7 +9,8 @@ import time
 import unittest
 
 import choreo
-from helpers import CHOREO, SOURCE_DIR, TEST_PLUGINS, TempDirMixin, run_choreo, write_scene
+from helpers import (CHOREO, SOURCE_DIR, TEST_PLUGINS, TempDirMixin, run_choreo, two_world_scene,
+                     write_scene)
 
 
 class CliTest(TempDirMixin, unittest.TestCase):
@@ -61,6 +62,29 @@ class CliTest(TempDirMixin, unittest.TestCase):
         r = run_choreo("check", scene)
         self.assertEqual(r.returncode, 0, r.stderr)
         self.assertIn("is valid", r.stdout)
+
+    def test_check_neither_steps_nor_records_any_world(self):
+        scene, first, second = two_world_scene(self.tmp)
+        r = run_choreo("check", scene)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("steps 0 0", r.stdout)
+        self.assertIn("is valid (2 world(s))", r.stdout)
+        self.assertFalse(os.path.exists(first) or os.path.exists(second))
+
+    def test_record_takes_over_the_first_world_only(self):
+        scene, first, second = two_world_scene(self.tmp)
+        rec = os.path.join(self.tmp, "host.chrec")
+        summary = os.path.join(self.tmp, "s.json")
+        r = run_choreo("run", scene, "--record", rec, "--every", "5", "--summary", summary)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("steps 20 5", r.stdout)
+        # the host's path and rate win for the first world; the second records as the script says
+        self.assertEqual(choreo.load(rec)["time"].shape, (5,))
+        self.assertIn("a", choreo.load(rec))
+        self.assertFalse(os.path.exists(first))
+        self.assertEqual(choreo.load(second)["time"].shape, (6,))
+        with open(summary) as f:
+            self.assertEqual([w["steps"] for w in json.load(f)["worlds"]], [20, 5])
 
     def test_plugins_json_and_describe(self):
         r = run_choreo("plugins", "--json")

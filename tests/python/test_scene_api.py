@@ -1,14 +1,16 @@
 """The Python scene API (`import choreo`): worlds, handles, probes, actions, parameters,
 snapshots, recordings and the plugin listing."""
 
+import gc
 import os
 import pickle
+import runpy
 import unittest
 
 import numpy as np
 
 import choreo
-from helpers import TempDirMixin
+from helpers import TempDirMixin, two_world_scene
 
 
 class SceneApiTest(TempDirMixin, unittest.TestCase):
@@ -113,6 +115,44 @@ class SceneApiTest(TempDirMixin, unittest.TestCase):
         np.testing.assert_array_equal(data["chain"]["positions"][-1], world.get(chain).positions())
         self.assertEqual(data["chain"]["center_of_mass"].shape, (21, 3))
         self.assertIn("energy", data["chain"])
+
+    def test_scene_imported_from_plain_python_does_what_it_says(self):
+        # no host app: every world steps and records where its script says (`choreo check` and
+        # `choreo run --record` change this, see test_cli)
+        scene, first, second = two_world_scene(self.tmp)
+        g = runpy.run_path(scene)
+        self.assertEqual((g["a"].step_count, g["b"].step_count), (20, 5))
+        self.assertEqual(choreo.load(first)["time"].shape, (11,))
+        self.assertEqual(choreo.load(second)["time"].shape, (6,))
+        self.assertEqual(sorted(os.listdir(self.tmp)), ["first.chrec", "second.chrec", "two_worlds.py"])
+
+    def test_dropped_worlds_release_their_threads_and_memory(self):
+        def threads():
+            return len(os.listdir("/proc/self/task"))
+
+        def rss_mib():
+            with open("/proc/self/status") as f:
+                kib = next(int(line.split()[1]) for line in f if line.startswith("VmRSS:"))
+            return kib / 1024
+
+        def use_a_world():
+            world = choreo.World(dt=0.001, threads=2, ground=None)
+            world.add("choreo.particles.spring_chain", name="chain", masses=4)
+            world.step(1)
+            # the pool really runs: threads=2 is the caller plus one worker
+            self.assertEqual(threads(), start_threads + 1)
+
+        start_threads = threads()
+        # the first world loads plugins and fills allocator pools: measure from after it
+        use_a_world()
+        gc.collect()
+        start_rss = rss_mib()
+        for _ in range(500):
+            use_a_world()
+        gc.collect()
+        self.assertEqual(threads(), start_threads)
+        # before worlds were released: 500 threads and 9.7 MiB more after 500 worlds
+        self.assertLess(rss_mib() - start_rss, 5.0)
 
     def test_scene_error_lists_every_problem_with_lines(self):
         world = choreo.World()
