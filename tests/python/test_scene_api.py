@@ -142,6 +142,8 @@ class SceneApiTest(TempDirMixin, unittest.TestCase):
             # the pool really runs: threads=2 is the caller plus one worker
             self.assertEqual(threads(), start_threads + 1)
 
+        # worlds of earlier tests caught in reference cycles go first, so the count is steady
+        gc.collect()
         start_threads = threads()
         # the first world loads plugins and fills allocator pools: measure from after it
         use_a_world()
