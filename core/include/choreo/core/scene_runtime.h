@@ -38,16 +38,14 @@ class SceneHost {
  public:
   virtual ~SceneHost() = default;
   /// Called right after the script creates `world`, before anything is added to it.
-  virtual void WorldCreated(const std::shared_ptr<World>& world) { (void)world; }
+  virtual void WorldCreated(const std::shared_ptr<World>& /*world*/) {}
   /// Called after the world is prepared and before it steps. An error status is raised in the
   /// script as a SceneError.
-  virtual sdk::Status BeforeStepping(World& world, SteppingRequest& request) {
-    (void)world, (void)request;
+  virtual sdk::Status BeforeStepping(World& /*world*/, SteppingRequest& /*request*/) {
     return sdk::Status::Ok();
   }
   /// Called before the world starts a recording the script asked for.
-  virtual sdk::Status BeforeRecord(World& world, RecordRequest& request) {
-    (void)world, (void)request;
+  virtual sdk::Status BeforeRecord(World& /*world*/, RecordRequest& /*request*/) {
     return sdk::Status::Ok();
   }
 };
