@@ -409,15 +409,49 @@ TEST(FilterVelocity, Rk4FiltersEachStageAndTheResult) {
   EXPECT_EQ(r.v[0], 0.0);
 }
 
-TEST(Orders, AreDeclaredAsTheMethodsAre) {
+// The global error of the oscillator at t = 1 s, measured against the exact solution
+// x = cos ωt, v = −ω sin ωt, with the velocity error scaled by 1/ω so both terms are lengths.
+double GlobalError(sdk::Integrator& integrator, double h) {
+  Oscillators sim(1, kOmega, true);
+  OscState r;
+  const int steps = static_cast<int>(std::lround(1.0 / h));
+  for (int n = 0; n < steps; ++n) {
+    EXPECT_TRUE(integrator.Advance({}, sim, r.View(), {}, h).ok());
+  }
+  const double t = steps * h;
+  return std::hypot(r.q[0] - std::cos(kOmega * t),
+                    (r.v[0] + kOmega * std::sin(kOmega * t)) / kOmega);
+}
+
+// Halving the step divides a method of order p's global error by 2^p, so log2(e(h)/e(h/2))
+// measures p. The steps are small enough for the leading term to dominate and large enough that
+// RK4's error (~1e-9) stays well above rounding.
+void ExpectMeasuredOrder(sdk::Integrator& integrator, const char* name) {
+  constexpr double kCoarse = 0.02;
+  const double coarse = GlobalError(integrator, kCoarse);
+  const double fine = GlobalError(integrator, kCoarse / 2);
+  const double measured = std::log2(coarse / fine);
+  EXPECT_NEAR(measured, integrator.Order(), 0.3) << name << ": e(h) = " << coarse
+                                                  << ", e(h/2) = " << fine;
+  EXPECT_EQ(integrator.Order(), static_cast<int>(std::lround(measured))) << name;
+}
+
+TEST(Orders, MatchTheOrderMeasuredByHalvingTheStep) {
   NullHost host;
-  EXPECT_EQ(ExplicitEuler({}, host).Order(), 1);
-  EXPECT_EQ(SemiImplicitEuler({}, host).Order(), 1);
-  EXPECT_TRUE(SemiImplicitEuler({}, host).Symplectic());
-  EXPECT_EQ(VelocityVerlet({}, host).Order(), 2);
-  EXPECT_TRUE(VelocityVerlet({}, host).Symplectic());
-  EXPECT_EQ(Rk4({}, host).Order(), 4);
-  EXPECT_FALSE(Rk4({}, host).Symplectic());
+  ExplicitEuler explicit_euler({}, host);
+  SemiImplicitEuler semi_implicit({}, host);
+  VelocityVerlet verlet({}, host);
+  Rk4 rk4({}, host);
+  ImplicitEuler implicit_euler(ImplicitParams(64), host);
+  ExpectMeasuredOrder(explicit_euler, "explicit_euler");
+  ExpectMeasuredOrder(semi_implicit, "semi_implicit_euler");
+  ExpectMeasuredOrder(verlet, "velocity_verlet");
+  ExpectMeasuredOrder(rk4, "rk4");
+  ExpectMeasuredOrder(implicit_euler, "implicit_euler");
+  // symplecticity has its own measured test above (the modified energy is conserved exactly)
+  EXPECT_TRUE(semi_implicit.Symplectic());
+  EXPECT_TRUE(verlet.Symplectic());
+  EXPECT_FALSE(rk4.Symplectic());
 }
 
 }  // namespace
