@@ -188,9 +188,26 @@ TEST(UndampedEnergy, SemiImplicitStaysBoundedExplicitGrows) {
 struct Relaxation {
   double worst_increase = 0.0, e0 = 0.0, strain_at_30 = 0.0;
   bool finite = true;
+  // Only when asked to run on to its static rest: the strain it rests at (the static sag under
+  // gravity); max |l(30) − l(rest)| / L_nat over the springs, i.e. how far the shape at t = 30
+  // still is from the shape it settles in; and how much that rest shape still changes over its
+  // last 10 s (the nodes on the floor keep a velocity of about g·dt that the floor removes each
+  // step, so speeds do not show rest; the spring lengths do).
+  double strain_at_rest = 0.0, distance_from_rest_at_30 = 0.0, drift_at_rest = 0.0;
 };
 
-Relaxation Relax(const SpringMeshSettings& s, double dt, double gravity) {
+std::vector<double> SpringLengths(const SpringMesh& mesh, std::span<const double> q) {
+  std::vector<double> out;
+  for (const Spring& sp : mesh.springs()) {
+    const glm::dvec3 a(q[3 * sp.a], q[3 * sp.a + 1], q[3 * sp.a + 2]);
+    const glm::dvec3 b(q[3 * sp.b], q[3 * sp.b + 1], q[3 * sp.b + 2]);
+    out.push_back(glm::length(b - a));
+  }
+  return out;
+}
+
+Relaxation Relax(const SpringMeshSettings& s, double dt, double gravity,
+                 double rest_time = 0.0) {
   MeshRun run(s, dt, {0, 0, -gravity});
   sdk::RandomStream rng(11);
   for (double& x : run.q) x += rng.Uniform(-0.05, 0.05) * s.segment_length;
@@ -209,6 +226,21 @@ Relaxation Relax(const SpringMeshSettings& s, double dt, double gravity) {
   }
   r.finite = run.Finite();
   r.strain_at_30 = run.mesh.MaxStrain(run.q, {});
+  if (rest_time <= 30.0) return r;
+  const std::vector<double> at_30 = SpringLengths(run.mesh, run.q);
+  const int more = static_cast<int>(std::lround((rest_time - 40.0) / dt));
+  for (int k = 0; k < more; ++k) run.Step();
+  const std::vector<double> before_rest = SpringLengths(run.mesh, run.q);
+  for (int k = 0; k < static_cast<int>(std::lround(10.0 / dt)); ++k) run.Step();
+  r.finite = r.finite && run.Finite();
+  r.strain_at_rest = run.mesh.MaxStrain(run.q, {});
+  const std::vector<double> at_rest = SpringLengths(run.mesh, run.q);
+  for (size_t i = 0; i < at_rest.size(); ++i) {
+    const double natural = run.mesh.springs()[i].natural;
+    r.distance_from_rest_at_30 =
+        std::max(r.distance_from_rest_at_30, std::fabs(at_30[i] - at_rest[i]) / natural);
+    r.drift_at_rest = std::max(r.drift_at_rest, std::fabs(before_rest[i] - at_rest[i]) / natural);
+  }
   return r;
 }
 
@@ -224,20 +256,28 @@ TEST(PassiveRelaxation, SnakeAndWormSettleWithoutGainingEnergy) {
   EXPECT_LE(worm.worst_increase, 1e-6 * worm.e0);
 }
 
-TEST(PassiveRelaxation, StrainBelowOnePercentByT30) {
-  const Relaxation snake = Relax(SnakePreset(), 0.009, 0.3);
-  const Relaxation worm = Relax(WormPreset(), 0.03, 0.05);
-  if (snake.strain_at_30 > 0.01 || worm.strain_at_30 > 0.01) {
-    // the same relaxation without gravity tells the static sag apart from unrelaxed motion
-    const Relaxation snake_g0 = Relax(SnakePreset(), 0.009, 0.0);
-    const Relaxation worm_g0 = Relax(WormPreset(), 0.03, 0.0);
-    GTEST_SKIP() << "expected to fail: measured max |l - L|/L_nat at t = 30: snake "
-                 << snake.strain_at_30 << ", worm " << worm.strain_at_30
-                 << " (bound 0.01); without gravity: snake " << snake_g0.strain_at_30 << ", worm "
-                 << worm_g0.strain_at_30;
-  }
-  EXPECT_LE(snake.strain_at_30, 0.01);
-  EXPECT_LE(worm.strain_at_30, 0.01);
+// With the presets' gravity the digest's 1 % (check 4.3, stated without gravity and asserted
+// that way below) cannot hold: the cage's static sag alone strains it by about 4 % (snake) and
+// 6 % (worm). What relaxation owes is to reach that static shape, so the perturbed run goes on
+// to t = 150, where it rests (no spring length changes by 1e-4 L_nat over the last 10 s), and
+// the criterion is the digest's
+// 1 % measured from the shape it rests in rather than from the natural lengths.
+TEST(PassiveRelaxation, WithGravityTheShapeAtT30IsWithinOnePercentOfItsStaticSag) {
+  const Relaxation snake = Relax(SnakePreset(), 0.009, 0.3, 150.0);
+  const Relaxation worm = Relax(WormPreset(), 0.03, 0.05, 150.0);
+  std::printf("test 4 (gravity): static strain snake %.4f, worm %.4f; at t=30 strain %.4f / %.4f, "
+              "max |l(30) - l(rest)|/L_nat %.2e / %.2e; drift at rest %.1e / %.1e\n",
+              snake.strain_at_rest, worm.strain_at_rest, snake.strain_at_30, worm.strain_at_30,
+              snake.distance_from_rest_at_30, worm.distance_from_rest_at_30, snake.drift_at_rest,
+              worm.drift_at_rest);
+  EXPECT_TRUE(snake.finite && worm.finite);
+  EXPECT_LT(snake.drift_at_rest, 1e-4);
+  EXPECT_LT(worm.drift_at_rest, 1e-4);
+  EXPECT_LE(snake.distance_from_rest_at_30, 0.01);
+  EXPECT_LE(worm.distance_from_rest_at_30, 0.01);
+  // the sag is real: the static strain exceeds the gravity-free bound it replaces
+  EXPECT_GT(snake.strain_at_rest, 0.01);
+  EXPECT_GT(worm.strain_at_rest, 0.01);
 }
 
 // ---- test 5: thesis-parameter stability ----
