@@ -3,6 +3,7 @@
 #include "spring_chain.h"
 
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -26,7 +27,7 @@ State Initial(const SpringChain& chain) {
 }
 
 TEST(SpringChain, TwoMassesOscillateAtTheClosedFormFrequency) {
-  // relative coordinate of two equal masses: x'' = −(2k/m)·x, so a = −(2k/m)·stretch on each side
+  // relative coordinate of two equal masses: x'' = −(2k/m)·x, so ω = √(2k/m) = 4√2 rad/s here
   SpringChainSettings settings;
   settings.masses = 2;
   settings.mass = 0.5;
@@ -35,6 +36,7 @@ TEST(SpringChain, TwoMassesOscillateAtTheClosedFormFrequency) {
   settings.ground_contact = false;
   SpringChain chain(settings);
   State s = Initial(chain);
+  const double rest = s.q[3] - s.q[0];
   s.q[3] += 0.01;  // stretch by 1 cm along x
   std::vector<double> a(6), commands(6, 0.0);
   sdk::StepContext ctx;
@@ -42,7 +44,25 @@ TEST(SpringChain, TwoMassesOscillateAtTheClosedFormFrequency) {
   chain.Accelerations(ctx, s.Const(), commands, a);
   EXPECT_NEAR(a[0], 8.0 * 0.01 / 0.5, 1e-12);
   EXPECT_NEAR(a[3], -8.0 * 0.01 / 0.5, 1e-12);
-  EXPECT_NEAR(a[3] - a[0], -(2 * 8.0 / 0.5) * 0.01, 1e-12);
+
+  // The frequency itself: integrate (symplectic Euler, whose period error is O(h²), about 1e-8
+  // here) and time the stretch's downward zero crossings, interpolated linearly.
+  const double h = 1e-4;
+  std::vector<double> crossings;
+  double previous = s.q[3] - s.q[0] - rest;
+  for (int k = 1; k <= 40000 && crossings.size() < 4; ++k) {
+    chain.Accelerations(ctx, s.Const(), commands, a);
+    for (int i = 0; i < 6; ++i) s.v[i] += h * a[i];
+    for (int i = 0; i < 6; ++i) s.q[i] += h * s.v[i];
+    const double stretch = s.q[3] - s.q[0] - rest;
+    if (previous > 0.0 && stretch <= 0.0) {
+      crossings.push_back(h * (k - 1 + previous / (previous - stretch)));
+    }
+    previous = stretch;
+  }
+  ASSERT_EQ(crossings.size(), 4u);
+  const double period = (crossings[3] - crossings[0]) / 3.0;
+  EXPECT_NEAR(period, 2.0 * M_PI / std::sqrt(2.0 * 8.0 / 0.5), 1e-5);
 }
 
 TEST(SpringChain, GravityAndExternalForceAddUp) {
@@ -53,10 +73,12 @@ TEST(SpringChain, GravityAndExternalForceAddUp) {
   State s = Initial(chain);
   std::vector<double> a(9), commands(9, 0.0);
   commands[4] = 6.0;  // y force on the middle mass
+  commands[5] = 6.0;  // and z: 6 N / 2 kg against gravity on the same axis
   sdk::StepContext ctx;
   chain.Accelerations(ctx, s.Const(), commands, a);
-  EXPECT_DOUBLE_EQ(a[2], -9.81);
-  EXPECT_DOUBLE_EQ(a[4], 3.0);
+  EXPECT_DOUBLE_EQ(a[2], -9.81);        // gravity alone
+  EXPECT_DOUBLE_EQ(a[4], 3.0);          // the force alone
+  EXPECT_DOUBLE_EQ(a[5], -9.81 + 3.0);  // both on one axis: they add
 }
 
 TEST(SpringChain, JacobianMatchesFiniteDifferences) {
@@ -100,10 +122,31 @@ TEST(SpringChain, JacobianMatchesFiniteDifferences) {
   }
 }
 
+// The message names the parameter, its value and what is wrong with it.
+std::string ConstructionError(const SpringChainSettings& settings) {
+  try {
+    SpringChain chain(settings);
+  } catch (const sdk::Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
 TEST(SpringChain, RejectsBadPinnedIndexAndZeroDirection) {
   SpringChainSettings settings;
+  settings.masses = 3;
+  settings.pinned = {0, 3};
+  const std::string pinned = ConstructionError(settings);
+  EXPECT_NE(pinned.find("parameter 'pinned'"), std::string::npos) << pinned;
+  EXPECT_NE(pinned.find("is not a mass index in [0, 2]"), std::string::npos) << pinned;
+  settings.pinned = {1.5};
+  EXPECT_NE(ConstructionError(settings).find("parameter 'pinned'"), std::string::npos);
+  settings.pinned = {0, 2};
+  EXPECT_EQ(ConstructionError(settings), "");
   settings.direction = {0, 0, 0};
-  EXPECT_THROW(SpringChain{settings}, sdk::Error);
+  const std::string direction = ConstructionError(settings);
+  EXPECT_NE(direction.find("parameter 'direction'"), std::string::npos) << direction;
+  EXPECT_NE(direction.find("must be a non-zero vector"), std::string::npos) << direction;
 }
 
 }  // namespace
