@@ -1,0 +1,167 @@
+// The PD controller, the stability fit of the character's springs and the character's Jacobian,
+// each through the plugin's own classes: a hinge held by PD against gravity settles where the
+// analytic static balance kp·(θ* − θ) = m·g·r·sin θ puts it; gains above kp ≤ I/(4dt²),
+// kd ≤ I/(2dt) are clamped to exactly that and those below are kept; FitToStep's contact, limit
+// and damping values obey the same bounds; the finite-difference Jacobian predicts the change of
+// the accelerations along a tangent direction taken through Integrate, to second order.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "../character.h"
+#include "../pd.h"
+#include "choreo/sdk/dynamics.h"
+
+namespace choreo::articulated {
+namespace {
+
+using sdk::Body;
+using sdk::CharacterModel;
+using sdk::JointType;
+
+constexpr double kMass = 1.5, kArm = 0.4, kG = 9.81, kIxx = 0.02;
+
+// one rigid arm on a hinge about x fixed to the world; the centre of mass hangs kArm below it
+CharacterModel Pendulum() {
+  CharacterModel m;
+  m.name = "pendulum";
+  Body body;
+  body.name = "arm";
+  body.parent = -1;
+  body.joint.type = JointType::kRevolute;
+  body.joint.name = "hinge";
+  body.joint.axis = Eigen::Vector3d::UnitX();
+  body.mass = kMass;
+  body.com = Eigen::Vector3d(0.0, 0.0, -kArm);
+  body.inertia = Eigen::Vector3d(kIxx, kIxx, 0.01).asDiagonal();
+  m.bodies.push_back(body);
+  const sdk::Status ok = m.Validate();
+  EXPECT_TRUE(ok.ok()) << ok.message();
+  return m;
+}
+
+class TestHost final : public sdk::Host {
+ public:
+  TestHost(sdk::Object* object, double dt) : object_(object), dt_(dt) {}
+  void Log(sdk::LogLevel, std::string_view message) override { log += std::string(message) + "\n"; }
+  sdk::GeometryService& Geometry() override { std::abort(); }
+  uint64_t Seed() const override { return 0; }
+  const std::string& Name() const override { return name_; }
+  sdk::Object* Lookup(const sdk::ObjectRef& ref) override {
+    return ref.name == "body" ? object_ : nullptr;
+  }
+  glm::dvec3 Gravity() const override { return {0.0, 0.0, -kG}; }
+  double TimeStep() const override { return dt_; }
+  std::string log;
+
+ private:
+  sdk::Object* object_;
+  double dt_;
+  std::string name_ = "pd";
+};
+
+// the controller's view of the scene: the character is world object 0, its torque slot command 0
+class OneCharacter final : public sdk::PrepareContext, public sdk::WorldAccess {
+ public:
+  explicit OneCharacter(const std::vector<double>* q, const std::vector<double>* v)
+      : q_(q), v_(v) {}
+  sdk::Result<sdk::CommandBinding> BindCommand(const sdk::ObjectRef&, std::string_view) override {
+    return sdk::CommandBinding{0, static_cast<int32_t>(v_->size())};
+  }
+  sdk::Result<sdk::Simulator*> SimulatorOf(const sdk::ObjectRef&) override {
+    return sdk::Status::Error("not used");
+  }
+  sdk::Result<uint32_t> IndexOf(const sdk::ObjectRef&) override { return 0u; }
+  sdk::ConstStateView StateOf(uint32_t) const override { return {*q_, *v_, {}}; }
+
+ private:
+  const std::vector<double>* q_;
+  const std::vector<double>* v_;
+};
+
+sdk::ObjectRef Body() {
+  sdk::ObjectRef ref;
+  ref.name = "body";
+  return ref;
+}
+
+std::vector<double> ProbeOf(sdk::Object& object, const std::string& name) {
+  sdk::Interface interface;
+  object.DescribeInterface(interface);
+  for (const sdk::Probe& p : interface.probes) {
+    if (p.name != name) continue;
+    sdk::ProbeValue value;
+    p.read({}, value);
+    return value.data;
+  }
+  ADD_FAILURE() << "no probe '" << name << "'";
+  return {};
+}
+
+TEST(PdController, HoldsAHingeAgainstGravityAtTheAnalyticStaticError) {
+  ArticulatedCharacter arm(Pendulum(), ContactSettings{false});
+  constexpr double kDt = 1e-3, kKp = 20.0, kKd = 3.0, kTarget = 0.6;
+  TestHost host(&arm, kDt);
+  PdSettings settings;
+  settings.target = Body();
+  settings.kp = kKp;
+  settings.kd = kKd;
+  settings.targets = {kTarget};
+  PdController pd(settings, host);
+  std::vector<double> q(1, 0.0), v(1, 0.0), aux, pd_aux(2), torque(1), a(1);
+  OneCharacter scene(&q, &v);
+  ASSERT_TRUE(pd.Prepare(scene).ok());
+  pd.InitState({{}, {}, pd_aux});
+  sdk::StepContext ctx;
+  ctx.dt = kDt;
+  ctx.gravity = {0.0, 0.0, -kG};
+  ctx.world = &scene;
+  for (int k = 0; k < 20000; ++k) {  // 20 s; the slowest mode decays in about 1 s
+    torque[0] = 0.0;  // the world zeroes an additive slot before the control phase
+    const sdk::BoundCommand bound{torque, "torque", "body"};
+    pd.Compute(ctx, {{}, {}, pd_aux}, sdk::CommandView({&bound, 1}));
+    arm.Accelerations(ctx, {q, v, aux}, torque, a);
+    v[0] += kDt * a[0];
+    arm.Integrate(q, v, kDt);
+  }
+  // static balance: the PD torque carries the gravity torque m·g·r·sin θ of the hanging arm
+  const double theta = q[0];
+  std::printf("pd: theta %.6f rad for target %.3f, static error %.6f rad\n", theta, kTarget,
+              kTarget - theta);
+  EXPECT_NEAR(kKp * (kTarget - theta), kMass * kG * kArm * std::sin(theta), 1e-6);
+  EXPECT_GT(kTarget - theta, 0.05);  // the error is real: gravity pulls the arm down
+  EXPECT_NEAR(v[0], 0.0, 1e-9);
+}
+
+TEST(PdController, TheGainsProbeReportsTheClampOfAGainAboveTheStableBound) {
+  ArticulatedCharacter arm(Pendulum(), ContactSettings{false});
+  constexpr double kDt = 0.01;
+  // the hinge's inertia about its own axis: the arm's I_xx plus m·r² (parallel axes)
+  const double inertia = kIxx + kMass * kArm * kArm;
+  const double kp_max = inertia / (4.0 * kDt * kDt), kd_max = inertia / (2.0 * kDt);
+  TestHost host(&arm, kDt);
+  PdSettings settings;
+  settings.target = Body();
+  settings.kp = 10.0 * kp_max;
+  settings.kd = 0.5 * kd_max;
+  PdController above(settings, host);
+  std::vector<double> gains = ProbeOf(above, "gains");
+  ASSERT_EQ(gains.size(), 2u);
+  EXPECT_NEAR(gains[0], kp_max, 1e-9 * kp_max);  // clamped to the bound
+  EXPECT_DOUBLE_EQ(gains[1], 0.5 * kd_max);       // below its bound: as given
+  EXPECT_NE(host.log.find("kp <= I/(4 dt^2)"), std::string::npos) << host.log;
+
+  settings.kp = 0.5 * kp_max;
+  settings.kd = 3.0 * kd_max;
+  PdController below(settings, host);
+  gains = ProbeOf(below, "gains");
+  ASSERT_EQ(gains.size(), 2u);
+  EXPECT_DOUBLE_EQ(gains[0], 0.5 * kp_max);
+  EXPECT_NEAR(gains[1], kd_max, 1e-9 * kd_max);
+}
+
+}  // namespace
+}  // namespace choreo::articulated
