@@ -163,5 +163,112 @@ TEST(PdController, TheGainsProbeReportsTheClampOfAGainAboveTheStableBound) {
   EXPECT_NEAR(gains[1], kd_max, 1e-9 * kd_max);
 }
 
+// ---- FitToStep: the character's own springs at a step they must survive ----
+
+struct Fitted {
+  std::vector<double> contact, limit, damping;  // the probes: (k, c) pairs, (k, c) pairs, c
+  std::vector<double> inertia, contact_mass;    // the bounds' inertias at the start pose
+  std::vector<double> asked_damping;            // per velocity, as the model asks (after extra)
+  std::vector<bool> unactuated;
+};
+
+Fitted Fit(const ArticulatedSettings& settings, double dt) {
+  TestHost host(nullptr, dt);
+  ArticulatedCharacter human(settings, host);
+  const CharacterModel& m = human.Model();
+  std::vector<double> q(static_cast<size_t>(m.nq)), v(static_cast<size_t>(m.nv));
+  std::vector<double> aux(static_cast<size_t>(human.Layout().naux));
+  human.InitState({q, v, aux});
+  Fitted f;
+  f.contact = ProbeOf(human, "contact_gains");
+  f.limit = ProbeOf(human, "limit_gains");
+  f.damping = ProbeOf(human, "joint_damping");
+  const Eigen::VectorXd inertia = sdk::EffectiveInertias(m, q.data());
+  f.inertia.assign(inertia.data(), inertia.data() + inertia.size());
+  // contact points of one body push in parallel, so each carries its share of the body's mass
+  const std::vector<double> masses =
+      human.dynamics().EffectiveMasses(m, q.data(), Eigen::Vector3d::UnitZ());
+  for (size_t c = 0; c < m.contacts.size(); ++c) {
+    int sharing = 0;
+    for (const sdk::ContactPoint& other : m.contacts) sharing += other.body == m.contacts[c].body;
+    f.contact_mass.push_back(masses[c] / sharing);
+  }
+  f.asked_damping.assign(static_cast<size_t>(m.nv), 0.0);
+  for (size_t b = 0; b < m.bodies.size(); ++b) {
+    for (int k = 0; k < sdk::JointNv(m.bodies[b].joint.type); ++k) {
+      f.asked_damping[static_cast<size_t>(m.v_index[b] + k)] = m.bodies[b].joint.damping;
+    }
+  }
+  f.unactuated = m.UnactuatedVelocities();
+  return f;
+}
+
+// A fitted value is the asked one when that is within its bound and the bound otherwise; counts
+// how often each happened, so the test can insist both did.
+void ExpectFitted(double fitted, double asked, double bound, const std::string& what, int* kept,
+                  int* lowered) {
+  if (asked <= bound) {
+    EXPECT_EQ(fitted, asked) << what << ": within its bound " << bound << ", left as given";
+    ++*kept;
+  } else {
+    EXPECT_NEAR(fitted, bound, 1e-12 * bound) << what << ": asked " << asked;
+    ++*lowered;
+  }
+}
+
+TEST(FitToStep, ContactLimitAndDampingValuesObeyTheStableBoundsAndKeepThoseBelow) {
+  constexpr double kDt = 0.004;
+  ArticulatedSettings settings;
+  settings.character.model = "human";
+  settings.joint_damping = 1.0;
+  // first the bounds at this step, then asked values between the smallest and largest bound so
+  // that some are lowered and some kept in every category
+  const Fitted probe = Fit(settings, kDt);
+  auto middle = [](const std::vector<double>& x, auto bound) {
+    double lo = INFINITY, hi = 0.0;
+    for (double m : x) {
+      if (m > 0.0) lo = std::min(lo, bound(m)), hi = std::max(hi, bound(m));
+    }
+    return std::sqrt(lo * hi);
+  };
+  auto k_of = [&](double m) { return sdk::StableStiffness(m, kDt); };
+  auto c_of = [&](double m) { return sdk::StableDamping(m, kDt); };
+  settings.contact.stiffness = middle(probe.contact_mass, k_of);
+  settings.contact.damping = middle(probe.contact_mass, c_of);
+  settings.contact.limit_stiffness = middle(probe.inertia, k_of);
+  settings.contact.limit_damping = middle(probe.inertia, c_of);
+  settings.joint_damping = middle(probe.inertia, c_of);
+  const Fitted f = Fit(settings, kDt);
+
+  int kept = 0, lowered = 0;
+  ASSERT_EQ(f.contact.size(), 2 * f.contact_mass.size());
+  ASSERT_GT(f.contact_mass.size(), 0u);
+  for (size_t c = 0; c < f.contact_mass.size(); ++c) {
+    const std::string name = "contact " + std::to_string(c);
+    ExpectFitted(f.contact[2 * c], settings.contact.stiffness, k_of(f.contact_mass[c]),
+                 name + " stiffness", &kept, &lowered);
+    ExpectFitted(f.contact[2 * c + 1], settings.contact.damping, c_of(f.contact_mass[c]),
+                 name + " damping", &kept, &lowered);
+  }
+  EXPECT_GT(kept, 0);
+  EXPECT_GT(lowered, 0);
+  kept = lowered = 0;
+  int damping_kept = 0, damping_lowered = 0;
+  ASSERT_EQ(f.limit.size(), 2 * f.inertia.size());
+  for (size_t i = 0; i < f.inertia.size(); ++i) {
+    const std::string name = "velocity " + std::to_string(i);
+    ExpectFitted(f.limit[2 * i], settings.contact.limit_stiffness, k_of(f.inertia[i]),
+                 name + " limit stiffness", &kept, &lowered);
+    ExpectFitted(f.limit[2 * i + 1], settings.contact.limit_damping, c_of(f.inertia[i]),
+                 name + " limit damping", &kept, &lowered);
+    ExpectFitted(f.damping[i], f.asked_damping[i], c_of(f.inertia[i]), name + " joint damping",
+                 &damping_kept, &damping_lowered);
+  }
+  EXPECT_GT(kept, 0);
+  EXPECT_GT(lowered, 0);
+  EXPECT_GT(damping_kept, 0);
+  EXPECT_GT(damping_lowered, 0);
+}
+
 }  // namespace
 }  // namespace choreo::articulated
