@@ -82,7 +82,7 @@ class OneCharacter final : public sdk::PrepareContext, public sdk::WorldAccess {
   const std::vector<double>* v_;
 };
 
-sdk::ObjectRef Body() {
+sdk::ObjectRef BodyRef() {
   sdk::ObjectRef ref;
   ref.name = "body";
   return ref;
@@ -106,7 +106,7 @@ TEST(PdController, HoldsAHingeAgainstGravityAtTheAnalyticStaticError) {
   constexpr double kDt = 1e-3, kKp = 20.0, kKd = 3.0, kTarget = 0.6;
   TestHost host(&arm, kDt);
   PdSettings settings;
-  settings.target = Body();
+  settings.target = BodyRef();
   settings.kp = kKp;
   settings.kd = kKd;
   settings.targets = {kTarget};
@@ -144,7 +144,7 @@ TEST(PdController, TheGainsProbeReportsTheClampOfAGainAboveTheStableBound) {
   const double kp_max = inertia / (4.0 * kDt * kDt), kd_max = inertia / (2.0 * kDt);
   TestHost host(&arm, kDt);
   PdSettings settings;
-  settings.target = Body();
+  settings.target = BodyRef();
   settings.kp = 10.0 * kp_max;
   settings.kd = 0.5 * kd_max;
   PdController above(settings, host);
@@ -268,6 +268,75 @@ TEST(FitToStep, ContactLimitAndDampingValuesObeyTheStableBoundsAndKeepThoseBelow
   EXPECT_GT(lowered, 0);
   EXPECT_GT(damping_kept, 0);
   EXPECT_GT(damping_lowered, 0);
+}
+
+// ---- the Jacobian the implicit integrator uses ----
+
+// free root, a ball joint and a hinge: every kind of tangent space (quaternions included)
+CharacterModel Chain() {
+  CharacterModel m;
+  m.name = "chain";
+  const JointType types[] = {JointType::kFree, JointType::kBall, JointType::kRevolute};
+  for (int b = 0; b < 3; ++b) {
+    Body body;
+    body.name = "b" + std::to_string(b);
+    body.parent = b - 1;
+    body.joint.type = types[b];
+    body.joint.name = "j" + std::to_string(b);
+    body.joint.axis = Eigen::Vector3d(0.3, -0.2, 1.0).normalized();
+    body.joint.damping = b == 0 ? 0.0 : 0.7;
+    body.offset = b == 0 ? Eigen::Vector3d(0, 0, 1) : Eigen::Vector3d(0.1, 0.05, -0.3);
+    body.mass = 1.0 + b;
+    body.com = Eigen::Vector3d(0.02, -0.01, -0.15);
+    body.inertia = Eigen::Vector3d(0.03, 0.02, 0.01 + 0.01 * b).asDiagonal();
+    m.bodies.push_back(body);
+  }
+  const sdk::Status ok = m.Validate();
+  EXPECT_TRUE(ok.ok()) << ok.message();
+  return m;
+}
+
+// The linearisation a ≈ a(q, v) + Jq·δq + Jv·δv, with q moved along the tangent direction δq
+// by Integrate (the manifold's own retraction), must leave a residual of second order: halving
+// the perturbation quarters it. A wrong entry leaves a first-order residual (ratio 2).
+TEST(ArticulatedJacobian, PredictsTheAccelerationsAlongATangentDirectionToSecondOrder) {
+  ArticulatedCharacter chain(Chain(), ContactSettings{false});
+  const CharacterModel& m = chain.Model();
+  const size_t nv = static_cast<size_t>(m.nv);
+  std::mt19937 rng(5);
+  std::normal_distribution<double> n(0.0, 1.0);
+  std::vector<double> q(static_cast<size_t>(m.nq)), v(nv), aux, torque(nv);
+  chain.InitState({q, v, aux});
+  std::vector<double> dq(nv), dv(nv);
+  for (size_t i = 0; i < nv; ++i) v[i] = n(rng), torque[i] = n(rng), dq[i] = n(rng), dv[i] = n(rng);
+  chain.Integrate(q, dq, 0.4);  // a generic pose, away from the neutral one
+  for (size_t i = 0; i < nv; ++i) dq[i] = n(rng);
+  sdk::StepContext ctx;
+  ctx.gravity = {0.0, 0.0, -kG};
+  sdk::SparseTriplets jq, jv;
+  ASSERT_TRUE(chain.Jacobian(ctx, {q, v, aux}, torque, jq, jv));
+  std::vector<double> predicted(nv, 0.0);  // Jq·δq + Jv·δv
+  for (size_t k = 0; k < jq.value.size(); ++k) predicted[jq.row[k]] += jq.value[k] * dq[jq.col[k]];
+  for (size_t k = 0; k < jv.value.size(); ++k) predicted[jv.row[k]] += jv.value[k] * dv[jv.col[k]];
+  std::vector<double> a0(nv), a1(nv);
+  chain.Accelerations(ctx, {q, v, aux}, torque, a0);
+  auto residual = [&](double eps) {
+    std::vector<double> qe = q, ve = v;
+    chain.Integrate(qe, dq, eps);
+    for (size_t i = 0; i < nv; ++i) ve[i] += eps * dv[i];
+    chain.Accelerations(ctx, {qe, ve, aux}, torque, a1);
+    double r = 0.0;
+    for (size_t i = 0; i < nv; ++i) r = std::max(r, std::fabs(a1[i] - a0[i] - eps * predicted[i]));
+    return r;
+  };
+  double scale = 0.0;
+  for (double p : predicted) scale = std::max(scale, std::fabs(p));
+  const double r1 = residual(2e-3), r2 = residual(1e-3);
+  std::printf("jacobian: |J·d| %.3g, residual at eps 2e-3 %.3g, at 1e-3 %.3g (ratio %.3f)\n", scale,
+              r1, r2, r1 / r2);
+  EXPECT_GT(scale, 1.0);  // the direction moves the accelerations
+  EXPECT_NEAR(r1 / r2, 4.0, 0.5);
+  EXPECT_LT(r2, 1e-2 * 1e-3 * scale);  // and the residual is small next to the first-order change
 }
 
 }  // namespace
