@@ -14,6 +14,7 @@
 #include <glm/geometric.hpp>
 #include <gtest/gtest.h>
 
+#include "../../../core/src/geometry_service.h"
 #include "collision.h"
 #include "muscle_wave.h"
 
@@ -755,78 +756,83 @@ TEST(PassiveRelaxation, PerturbationRelaxesBelowOnePercentByT30WithoutGravity) {
 
 // ---- test 11d: broad-phase equivalence ----
 
-// A brute-force stand-in for the geometry service: a plain vector of shapes, and an exact
-// OverlapSphere for capped cylinders (distance from the sphere centre to the solid <= radius).
-class VectorGeometry : public sdk::GeometryService {
+// The kernel's reference geometry service (core/src/geometry_service.h, compiled into this test)
+// behind a counter of the shapes its sphere queries hand out, so the test can tell that the
+// plugin's broad phase did cull.
+class CountingGeometry final : public sdk::GeometryService {
  public:
-  sdk::Result<sdk::ShapeId> Add(const sdk::Shape& shape) override {
-    shapes_.push_back(shape);
-    ++version_;
-    return sdk::ShapeId{static_cast<uint32_t>(shapes_.size() - 1), 0};
-  }
+  sdk::Result<sdk::ShapeId> Add(const sdk::Shape& shape) override { return impl_.Add(shape); }
   sdk::Status Move(sdk::ShapeId id, const sdk::Shape& shape) override {
-    shapes_.at(id.index) = shape;
-    ++version_;
-    return sdk::Status::Ok();
+    return impl_.Move(id, shape);
   }
-  sdk::Status Remove(sdk::ShapeId) override { return sdk::Status::Error("not supported"); }
-  const sdk::Shape* Get(sdk::ShapeId id) const override {
-    return id.index < shapes_.size() ? &shapes_[id.index] : nullptr;
-  }
-  uint64_t Version() const override { return version_; }
+  sdk::Status Remove(sdk::ShapeId id) override { return impl_.Remove(id); }
+  const sdk::Shape* Get(sdk::ShapeId id) const override { return impl_.Get(id); }
+  uint64_t Version() const override { return impl_.Version(); }
   void ForEach(const std::function<void(sdk::ShapeId, const sdk::Shape&)>& fn) const override {
-    for (size_t i = 0; i < shapes_.size(); ++i) fn({static_cast<uint32_t>(i), 0}, shapes_[i]);
+    impl_.ForEach(fn);
   }
-  std::optional<sdk::RayHit> RayCast(const glm::dvec3&, const glm::dvec3&,
-                                     double) const override {
-    return std::nullopt;
+  std::optional<sdk::RayHit> RayCast(const glm::dvec3& origin, const glm::dvec3& direction,
+                                     double max_distance) const override {
+    return impl_.RayCast(origin, direction, max_distance);
   }
-  std::optional<sdk::ClosestPoint> Closest(const glm::dvec3&, double) const override {
-    return std::nullopt;
+  std::optional<sdk::ClosestPoint> Closest(const glm::dvec3& point, double radius) const override {
+    return impl_.Closest(point, radius);
   }
   void OverlapSphere(const glm::dvec3& centre, double radius,
                      const std::function<void(sdk::ShapeId, const sdk::Shape&)>& fn)
       const override {
-    for (size_t i = 0; i < shapes_.size(); ++i) {
-      const sdk::Shape& s = shapes_[i];
-      if (s.type != sdk::ShapeType::kCylinder) continue;
-      const glm::dvec3 rel = centre - s.position;
-      const double along = glm::dot(rel, s.axis);
-      const double radial = glm::length(rel - along * s.axis);
-      const double dr = std::max(0.0, radial - s.radius);
-      const double dh = std::max(0.0, std::fabs(along) - s.half_height);
-      if (dr * dr + dh * dh <= radius * radius) fn({static_cast<uint32_t>(i), 0}, s);
-    }
+    impl_.OverlapSphere(centre, radius, [&](sdk::ShapeId id, const sdk::Shape& shape) {
+      ++handed_out;
+      fn(id, shape);
+    });
   }
+  mutable long handed_out = 0;
 
  private:
-  std::vector<sdk::Shape> shapes_;
-  uint64_t version_ = 0;
+  core::BruteForceGeometry impl_;
 };
 
-// Compared: for each pose, the set of (outline edge index, shape index) pairs that the plugin's
-// detection path would record — reproduced here as written in SpringMesh::GatherObstacles
-// (ground-plane box swept by all nodes over before/after, one OverlapSphere about its centre
-// with radius half its diagonal + 1e-6, vertical cylinders only) followed by the per-edge
-// prefilter of ResolveObstacles (edge box vs the circle's bounding square, then EdgeHitsCircle
-// on the end-of-step positions) — against the set from every outline edge × every circle with
-// EdgeHitsCircle (eq. 39, segment-aware). The detection loop is not callable on its own, so this
-// checks the plugin's culling logic, not its compiled loop.
+class GeometryHost final : public sdk::Host {
+ public:
+  void Log(sdk::LogLevel, std::string_view) override {}
+  sdk::GeometryService& Geometry() override { return geometry; }
+  uint64_t Seed() const override { return 0; }
+  const std::string& Name() const override { return name_; }
+  sdk::Object* Lookup(const sdk::ObjectRef&) override { return nullptr; }
+  glm::dvec3 Gravity() const override { return {0.0, 0.0, -0.3}; }
+  double TimeStep() const override { return 0.009; }
+  CountingGeometry geometry;
+
+ private:
+  std::string name_ = "snake";
+};
+
+// The plugin's own Project, with its obstacles from the kernel's geometry service (one sphere
+// query about the swept box, then the per-edge prefilter), against the same Project with every
+// vertical cylinder handed to it directly (SpringMeshSettings::extra_obstacles, which skips the
+// geometry service and so every culling step): over 1000 random poses among 50 cylinders, both
+// must leave the same positions, velocities and count of touched obstacles. Shapes the plugin
+// must ignore (a tilted cylinder, a box) sit in the field too.
 TEST(CollisionGeometry, BroadPhaseMatchesBruteForce) {
-  SpringMesh mesh(SnakePreset());
-  const int nodes = mesh.node_count();
-  std::vector<double> rest(3 * nodes), vel(3 * nodes);
-  std::vector<double> aux(1);
-  mesh.InitState({rest, vel, aux});
+  constexpr double kDt = 0.009;
+  const SpringMeshSettings preset = SnakePreset();
+  const SpringMesh shape_of(preset);
+  const int nodes = shape_of.node_count();
+  std::vector<double> rest(3 * nodes), zero(3 * nodes), aux(1);
+  shape_of.InitState({rest, zero, aux});
   sdk::RandomStream rng(1111);
-  const double bw = mesh.settings().width;
-  int mismatched_poses = 0;
-  long brute_pairs = 0, sphere_culled = 0, box_culled = 0;
+  const double bw = preset.width;
+  sdk::StepContext ctx;
+  ctx.dt = kDt;
+  ctx.gravity = {0.0, 0.0, -0.3};
+  int mismatched_poses = 0, poses_with_contacts = 0;
+  long touched_in_all = 0;
+  double worst = 0.0;
   std::string first_mismatch;
   for (int pose = 0; pose < 1000; ++pose) {
     const double yaw = rng.Uniform(-std::numbers::pi, std::numbers::pi);
     const glm::dvec3 shift(rng.Uniform(-20, 20), rng.Uniform(-20, 20), 0.0);
-    std::vector<double> before(3 * nodes), after(3 * nodes);
+    std::vector<double> before(3 * nodes), after(3 * nodes), vel(3 * nodes);
     glm::dvec2 lo(1e300), hi(-1e300);
     for (int i = 0; i < nodes; ++i) {
       glm::dvec3 p = At(rest, i);
@@ -839,13 +845,14 @@ TEST(CollisionGeometry, BroadPhaseMatchesBruteForce) {
       for (int c = 0; c < 3; ++c) {
         before[3 * i + c] = r[c];
         after[3 * i + c] = e[c];
+        vel[3 * i + c] = (e[c] - r[c]) / kDt;
       }
       lo = glm::min(lo, glm::dvec2(e.x, e.y));
       hi = glm::max(hi, glm::dvec2(e.x, e.y));
     }
     // 50 cylinders (diameters 1–3 BW) in the body's box grown by 4 BW
-    VectorGeometry geometry;
-    std::vector<Circle> all;
+    GeometryHost host;
+    SpringMeshSettings brute_settings = preset;
     for (int o = 0; o < 50; ++o) {
       sdk::Shape s;
       s.type = sdk::ShapeType::kCylinder;
@@ -853,68 +860,77 @@ TEST(CollisionGeometry, BroadPhaseMatchesBruteForce) {
       s.half_height = 1.0;
       s.position = {rng.Uniform(lo.x - 4 * bw, hi.x + 4 * bw),
                     rng.Uniform(lo.y - 4 * bw, hi.y + 4 * bw), s.half_height};
-      ASSERT_TRUE(geometry.Add(s).ok());
-      all.push_back({s.position, s.radius});
+      ASSERT_TRUE(host.geometry.Add(s).ok());
+      brute_settings.extra_obstacles.push_back({s.position, s.radius});
     }
-    // the plugin's path
-    glm::dvec2 slo(1e300), shi(-1e300);
-    for (int i = 0; i < nodes; ++i) {
-      for (const auto* q : {&before, &after}) {
-        const glm::dvec2 p((*q)[3 * i], (*q)[3 * i + 1]);
-        slo = glm::min(slo, p);
-        shi = glm::max(shi, p);
-      }
+    sdk::Shape tilted;
+    tilted.type = sdk::ShapeType::kCylinder;
+    tilted.radius = bw;
+    tilted.half_height = 1.0;
+    tilted.axis = glm::normalize(glm::dvec3(1.0, 0.0, 1.0));
+    tilted.position = glm::dvec3(0.5 * (lo + hi), 1.0);
+    ASSERT_TRUE(host.geometry.Add(tilted).ok());
+    sdk::Shape box;
+    box.type = sdk::ShapeType::kBox;
+    box.half_extents = {bw, bw, 1.0};
+    box.position = glm::dvec3(lo, 1.0);
+    ASSERT_TRUE(host.geometry.Add(box).ok());
+
+    SpringMesh served(preset, &host, kDt);
+    SpringMesh brute(brute_settings, nullptr, kDt);
+    std::vector<double> q1 = after, v1 = vel, a1(1, 0.0), q2 = after, v2 = vel, a2(1, 0.0);
+    const sdk::ConstStateView was(before, vel, aux);
+    served.Project(ctx, was, {q1, v1, a1});
+    brute.Project(ctx, was, {q2, v2, a2});
+    double diff = 0.0;
+    for (int k = 0; k < 3 * nodes; ++k) {
+      diff = std::max({diff, std::fabs(q1[k] - q2[k]), kDt * std::fabs(v1[k] - v2[k])});
     }
-    const glm::dvec2 centre = 0.5 * (slo + shi);
-    const double radius = 0.5 * glm::length(shi - slo) + 1e-6;
-    std::vector<std::pair<Circle, int>> candidates;
-    geometry.OverlapSphere(glm::dvec3(centre, 0.0), radius,
-                           [&](sdk::ShapeId id, const sdk::Shape& shape) {
-                             if (shape.type != sdk::ShapeType::kCylinder ||
-                                 std::fabs(shape.axis.z) < 0.999) {
-                               return;
-                             }
-                             candidates.push_back({{shape.position, shape.radius},
-                                                   static_cast<int>(id.index)});
-                           });
-    sphere_culled += 50 - static_cast<long>(candidates.size());
-    std::vector<std::pair<int, int>> plugin_pairs, brute;
-    for (size_t e = 0; e < mesh.outline().size(); ++e) {
-      const auto [a, b] = mesh.outline()[e];
-      const glm::dvec3 pa = At(after, a), pb = At(after, b);
-      for (const auto& [c, id] : candidates) {
-        if (std::min(pa.x, pb.x) > c.centre.x + c.radius ||
-            std::max(pa.x, pb.x) < c.centre.x - c.radius ||
-            std::min(pa.y, pb.y) > c.centre.y + c.radius ||
-            std::max(pa.y, pb.y) < c.centre.y - c.radius) {
-          ++box_culled;
-          continue;
-        }
-        if (EdgeHitsCircle(pa, pb, c)) plugin_pairs.push_back({static_cast<int>(e), id});
-      }
-      for (size_t o = 0; o < all.size(); ++o) {
-        if (EdgeHitsCircle(pa, pb, all[o])) brute.push_back({static_cast<int>(e), static_cast<int>(o)});
-      }
-    }
-    // as sets: each pair is found at most once per edge loop, then sorted
-    std::sort(plugin_pairs.begin(), plugin_pairs.end());
-    std::sort(brute.begin(), brute.end());
-    brute_pairs += static_cast<long>(brute.size());
-    if (plugin_pairs != brute) {
+    worst = std::max(worst, diff);
+    touched_in_all += static_cast<long>(a2[0]);
+    poses_with_contacts += a2[0] > 0.0;
+    if (diff > 1e-12 || a1[0] != a2[0]) {
       if (mismatched_poses == 0) {
-        first_mismatch = "pose " + std::to_string(pose) + ": plugin " +
-                         std::to_string(plugin_pairs.size()) + " pairs, brute force " +
-                         std::to_string(brute.size());
+        first_mismatch = "pose " + std::to_string(pose) + ": geometry service touched " +
+                         std::to_string(a1[0]) + ", brute force " + std::to_string(a2[0]) +
+                         ", max difference " + std::to_string(diff);
       }
       ++mismatched_poses;
     }
   }
-  std::printf("test 11d: %d of 1000 poses differ (%s); %ld brute-force pairs in all; sphere "
-              "culled %ld of 50000 obstacles, edge boxes culled %ld candidate pairs\n",
-              mismatched_poses, first_mismatch.c_str(), brute_pairs, sphere_culled, box_culled);
+  std::printf("test 11d: %d of 1000 poses differ (%s), worst difference %.3g; %d poses touch "
+              "obstacles (%ld touched in all)\n",
+              mismatched_poses, first_mismatch.c_str(), worst, poses_with_contacts,
+              touched_in_all);
   EXPECT_EQ(mismatched_poses, 0) << first_mismatch;
-  EXPECT_GT(brute_pairs, 1000);  // the field actually touches the body
-  EXPECT_GT(sphere_culled, 0);   // and the sphere query culls something
+  EXPECT_GT(poses_with_contacts, 100);  // the field actually touches the body
+}
+
+// The broad phase culls: a sphere query about the swept box hands the plugin only the cylinders
+// near the body, far fewer than the field holds (the equivalence above shows it loses none).
+TEST(CollisionGeometry, TheSphereQueryHandsOutOnlyCylindersNearTheBody) {
+  const SpringMeshSettings preset = SnakePreset();
+  GeometryHost host;
+  sdk::RandomStream rng(7);
+  for (int o = 0; o < 400; ++o) {
+    sdk::Shape s;
+    s.type = sdk::ShapeType::kCylinder;
+    s.radius = 0.5;
+    s.half_height = 1.0;
+    s.position = {rng.Uniform(-100, 100), rng.Uniform(-100, 100), 1.0};
+    ASSERT_TRUE(host.geometry.Add(s).ok());
+  }
+  SpringMesh mesh(preset, &host, 0.009);
+  const int nodes = mesh.node_count();
+  std::vector<double> q(3 * nodes), v(3 * nodes), aux(1);
+  mesh.InitState({q, v, aux});
+  const std::vector<double> before = q;
+  sdk::StepContext ctx;
+  ctx.dt = 0.009;
+  mesh.Project(ctx, sdk::ConstStateView(before, v, aux), {q, v, aux});
+  std::printf("test 11d: the sphere query handed out %ld of 400 cylinders\n",
+              host.geometry.handed_out);
+  EXPECT_LT(host.geometry.handed_out, 40);
 }
 
 // ---- tests 12c–e: resolution of hand-built contacts ----
