@@ -743,9 +743,10 @@ TEST(Quality, JacobianMatchesFiniteDifferences) {
   EXPECT_LE(worst, 1e-4);
 }
 
-// Test 4 check 3 without gravity: the perturbation itself has relaxed below 1 % by t = 30. With
-// the default gravity the static sag of the cage (apex sag m·g/(2k_s) = 0.0375 for the snake)
-// keeps the strain at 4–6 %, which the test above reports as expected-to-fail.
+// Test 4 check 3 as the digest states it, without gravity: the perturbation has relaxed below
+// 1 % by t = 30 (measured: 0.16 % snake, 0.14 % worm; [C]: 0.2 %). With the presets' gravity the
+// static sag of the cage (apex sag m·g/(2k_s) = 0.0375 for the snake) keeps the strain at 4–6 %,
+// so that case is judged against the shape it rests in (WithGravityTheShapeAtT30...).
 TEST(PassiveRelaxation, PerturbationRelaxesBelowOnePercentByT30WithoutGravity) {
   const Relaxation snake = Relax(SnakePreset(), 0.009, 0.0);
   const Relaxation worm = Relax(WormPreset(), 0.03, 0.0);
