@@ -227,7 +227,10 @@ TEST(FitToStep, ContactLimitAndDampingValuesObeyTheStableBoundsAndKeepThoseBelow
   auto middle = [](const std::vector<double>& x, auto bound) {
     double lo = INFINITY, hi = 0.0;
     for (double m : x) {
-      if (m > 0.0) lo = std::min(lo, bound(m)), hi = std::max(hi, bound(m));
+      if (m > 0.0) {
+        lo = std::min(lo, bound(m));
+        hi = std::max(hi, bound(m));
+      }
     }
     return std::sqrt(lo * hi);
   };
@@ -308,7 +311,12 @@ TEST(ArticulatedJacobian, PredictsTheAccelerationsAlongATangentDirectionToSecond
   std::vector<double> q(static_cast<size_t>(m.nq)), v(nv), aux, torque(nv);
   chain.InitState({q, v, aux});
   std::vector<double> dq(nv), dv(nv);
-  for (size_t i = 0; i < nv; ++i) v[i] = n(rng), torque[i] = n(rng), dq[i] = n(rng), dv[i] = n(rng);
+  for (size_t i = 0; i < nv; ++i) {
+    v[i] = n(rng);
+    torque[i] = n(rng);
+    dq[i] = n(rng);
+    dv[i] = n(rng);
+  }
   chain.Integrate(q, dq, 0.4);  // a generic pose, away from the neutral one
   for (size_t i = 0; i < nv; ++i) dq[i] = n(rng);
   sdk::StepContext ctx;
@@ -332,8 +340,8 @@ TEST(ArticulatedJacobian, PredictsTheAccelerationsAlongATangentDirectionToSecond
   double scale = 0.0;
   for (double p : predicted) scale = std::max(scale, std::fabs(p));
   const double r1 = residual(2e-3), r2 = residual(1e-3);
-  std::printf("jacobian: |J·d| %.3g, residual at eps 2e-3 %.3g, at 1e-3 %.3g (ratio %.3f)\n", scale,
-              r1, r2, r1 / r2);
+  std::printf("jacobian: |J·d| %.3g, residual at eps 2e-3 %.3g, at 1e-3 %.3g (ratio %.3f)\n",
+              scale, r1, r2, r1 / r2);
   EXPECT_GT(scale, 1.0);  // the direction moves the accelerations
   EXPECT_NEAR(r1 / r2, 4.0, 0.5);
   EXPECT_LT(r2, 1e-2 * 1e-3 * scale);  // and the residual is small next to the first-order change
