@@ -119,7 +119,7 @@ TEST(PdController, HoldsAHingeAgainstGravityAtTheAnalyticStaticError) {
   ctx.dt = kDt;
   ctx.gravity = {0.0, 0.0, -kG};
   ctx.world = &scene;
-  for (int k = 0; k < 20000; ++k) {  // 20 s; the slowest mode decays in about 1 s
+  for (int k = 0; k < 20000; ++k) {  // 20 s; kd/(2I) ≈ 6 /s damps the swing in well under 1 s
     torque[0] = 0.0;  // the world zeroes an additive slot before the control phase
     const sdk::BoundCommand bound{torque, "torque", "body"};
     pd.Compute(ctx, {{}, {}, pd_aux}, sdk::CommandView({&bound, 1}));

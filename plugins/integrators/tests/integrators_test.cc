@@ -9,6 +9,7 @@
 #include <atomic>
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 
 #include <gtest/gtest.h>
@@ -431,6 +432,7 @@ void ExpectMeasuredOrder(sdk::Integrator& integrator, const char* name) {
   const double coarse = GlobalError(integrator, kCoarse);
   const double fine = GlobalError(integrator, kCoarse / 2);
   const double measured = std::log2(coarse / fine);
+  std::printf("%s: e(h) %.3e, e(h/2) %.3e, measured order %.3f\n", name, coarse, fine, measured);
   EXPECT_NEAR(measured, integrator.Order(), 0.3) << name << ": e(h) = " << coarse
                                                   << ", e(h/2) = " << fine;
   EXPECT_EQ(integrator.Order(), static_cast<int>(std::lround(measured))) << name;
