@@ -23,6 +23,7 @@
 #include "choreo/core/world.h"
 #include "choreo/sdk/version.h"
 #include "conformance.h"
+#include "progress.h"
 #include "render_output.h"
 #include "view_session.h"
 
@@ -215,6 +216,7 @@ class ScriptHost final : public core::SceneHost {
     }
     if (request.until && options_.until) request.until = options_.until;
     request.progress = request.progress && options_.progress;
+    if (request.progress) request.on_progress = TerminalProgress();
     // --record F: the first world records from its first step, whether or not the script asked
     if (options_.record && IsFirst(world) && !recording_started_) {
       recording_started_ = true;
@@ -378,7 +380,7 @@ int RunCommand(const Args& args, bool check_only) {
         status = first.Prepare();
       } else if (options.until) {
         if (options.record) status = first.Record(*options.record, options.record_every);
-        if (status.ok()) status = first.RunUntil(*options.until, options.progress ? core::TerminalProgress() : nullptr);
+        if (status.ok()) status = first.RunUntil(*options.until, options.progress ? TerminalProgress() : nullptr);
       } else {
         std::cerr << "choreo: the scene built a world but never ran it; pass --until T to run it\n";
       }

@@ -237,11 +237,24 @@ PYBIND11_MODULE(_choreo, m) {
       .def("run",
            [](PyWorld& self, double until, bool progress) {
              Check(self.w().Prepare());
-             choreo::core::SteppingRequest request{.until = until, .progress = progress};
+             choreo::core::SteppingRequest request;
+             request.until = until;
+             request.progress = progress;
              if (auto* host = PyWorld::Host()) Check(host->BeforeStepping(self.w(), request));
              if (request.skip) return;
-             choreo::core::ProgressFn fn =
-                 request.progress ? choreo::core::TerminalProgress() : nullptr;
+             // the host's display, or else the package's own (plain Python); a failing Python
+             // callback only stops the display, never the run
+             choreo::core::ProgressFn fn = request.on_progress;
+             if (!fn && request.progress && !PyWorld::Host()) {
+               py::object report = py::module_::import("choreo").attr("_report_progress");
+               fn = [report](const choreo::core::Progress& p) {
+                 py::gil_scoped_acquire gil;
+                 try {
+                   report(p.time, p.start_time, p.until, p.steps, p.wall_seconds, p.finished);
+                 } catch (const py::error_already_set&) {
+                 }
+               };
+             }
              py::gil_scoped_release release;
              Check(self.w().RunUntil(request.until.value_or(until), fn));
            })

@@ -1,7 +1,5 @@
 // Stepping a world: the phases of one step, the read rules between objects, the NaN guard, step
 // reports, frames and runs.
-#include <unistd.h>
-
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -357,20 +355,6 @@ sdk::Status World::RunUntil(double until, const ProgressFn& progress) {
     progress(p);
   }
   return ok;
-}
-
-ProgressFn TerminalProgress() {
-  if (!isatty(STDERR_FILENO)) return {};
-  return [](const Progress& p) {
-    const double done = p.time - p.start_time;
-    const double total = p.until - p.start_time;
-    const double rate = p.wall_seconds > 0 ? p.steps / p.wall_seconds : 0.0;
-    const double eta = done > 0 ? p.wall_seconds * (total - done) / done : 0.0;
-    std::fprintf(stderr, "\r  t = %.3f / %.3f s   %.0f steps/s   ETA %.1f s   ", p.time, p.until,
-                 rate, p.finished ? 0.0 : eta);
-    if (p.finished) std::fprintf(stderr, "\n");
-    std::fflush(stderr);
-  };
 }
 
 }  // namespace choreo::core

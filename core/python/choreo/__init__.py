@@ -169,6 +169,19 @@ def _flatten(seq):
             yield x
 
 
+def _report_progress(time, start_time, until, steps, wall_seconds, finished):
+    """Progress of World.run in plain Python: one line on stderr about four times a second, and
+    nothing when stderr is not a terminal. Under `choreo run` the app shows its own line."""
+    if not _sys.stderr.isatty():
+        return
+    done, total = time - start_time, until - start_time
+    rate = steps / wall_seconds if wall_seconds > 0 else 0.0
+    eta = 0.0 if finished or done <= 0 else wall_seconds * (total - done) / done
+    _sys.stderr.write(f"\r  t = {time:.3f} / {until:.3f} s   {rate:.0f} steps/s   ETA {eta:.1f} s   "
+                      + ("\n" if finished else ""))
+    _sys.stderr.flush()
+
+
 class World:
     """A world of objects stepped at a fixed time step.
 

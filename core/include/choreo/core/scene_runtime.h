@@ -17,8 +17,11 @@ namespace choreo::core {
 struct SteppingRequest {
   /// run(): the target time (s), which the host may replace; step(): nullopt.
   std::optional<double> until;
-  /// run(): whether to show progress on a terminal; the host may turn it off.
+  /// run(): whether the script wants progress shown; the host may turn it off.
   bool progress = true;
+  /// run(): how progress is shown, set by the host (the app's terminal line). Left empty, and
+  /// with no host at all, the Python module reports to `choreo._report_progress`.
+  ProgressFn on_progress;
   /// Set by the host to leave the world where it is (already prepared, so still validated).
   bool skip = false;
 };

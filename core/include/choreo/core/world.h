@@ -220,7 +220,4 @@ class World {
   std::unique_ptr<Impl> impl_;
 };
 
-/// Prints progress on a terminal (stderr) and stays quiet when it is not a terminal.
-ProgressFn TerminalProgress();
-
 }  // namespace choreo::core
