@@ -4,6 +4,8 @@
 // kd ≤ I/(2dt) are clamped to exactly that and those below are kept; FitToStep's contact, limit
 // and damping values obey the same bounds; the finite-difference Jacobian predicts the change of
 // the accelerations along a tangent direction taken through Integrate, to second order.
+#include "../character.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -11,7 +13,6 @@
 #include <string>
 #include <vector>
 
-#include "../character.h"
 #include "../pd.h"
 #include "choreo/sdk/dynamics.h"
 
@@ -120,7 +121,7 @@ TEST(PdController, HoldsAHingeAgainstGravityAtTheAnalyticStaticError) {
   ctx.gravity = {0.0, 0.0, -kG};
   ctx.world = &scene;
   for (int k = 0; k < 20000; ++k) {  // 20 s; kd/(2I) ≈ 6 /s damps the swing in well under 1 s
-    torque[0] = 0.0;  // the world zeroes an additive slot before the control phase
+    torque[0] = 0.0;                 // the world zeroes an additive slot before the control phase
     const sdk::BoundCommand bound{torque, "torque", "body"};
     pd.Compute(ctx, {{}, {}, pd_aux}, sdk::CommandView({&bound, 1}));
     arm.Accelerations(ctx, {q, v, aux}, torque, a);
@@ -151,7 +152,7 @@ TEST(PdController, TheGainsProbeReportsTheClampOfAGainAboveTheStableBound) {
   std::vector<double> gains = ProbeOf(above, "gains");
   ASSERT_EQ(gains.size(), 2u);
   EXPECT_NEAR(gains[0], kp_max, 1e-9 * kp_max);  // clamped to the bound
-  EXPECT_DOUBLE_EQ(gains[1], 0.5 * kd_max);       // below its bound: as given
+  EXPECT_DOUBLE_EQ(gains[1], 0.5 * kd_max);      // below its bound: as given
   EXPECT_NE(host.log.find("kp <= I/(4 dt^2)"), std::string::npos) << host.log;
 
   settings.kp = 0.5 * kp_max;
@@ -340,8 +341,8 @@ TEST(ArticulatedJacobian, PredictsTheAccelerationsAlongATangentDirectionToSecond
   double scale = 0.0;
   for (double p : predicted) scale = std::max(scale, std::fabs(p));
   const double r1 = residual(2e-3), r2 = residual(1e-3);
-  std::printf("jacobian: |J·d| %.3g, residual at eps 2e-3 %.3g, at 1e-3 %.3g (ratio %.3f)\n",
-              scale, r1, r2, r1 / r2);
+  std::printf("jacobian: |J·d| %.3g, residual at eps 2e-3 %.3g, at 1e-3 %.3g (ratio %.3f)\n", scale,
+              r1, r2, r1 / r2);
   EXPECT_GT(scale, 1.0);  // the direction moves the accelerations
   EXPECT_NEAR(r1 / r2, 4.0, 0.5);
   EXPECT_LT(r2, 1e-2 * 1e-3 * scale);  // and the residual is small next to the first-order change
