@@ -69,6 +69,12 @@ ArticulatedCharacter::ArticulatedCharacter(const ArticulatedSettings& settings, 
   host_ = &host;
   sdk::Status ok = sdk::InitialCharacterState(model_, settings.character, q0_, v0_);
   if (!ok.ok()) throw sdk::Error(ok.message());
+  const ArticulatedSettings defaults;
+  gains_given_ = settings.contact.stiffness != defaults.contact.stiffness ||
+                 settings.contact.damping != defaults.contact.damping ||
+                 settings.contact.limit_stiffness != defaults.contact.limit_stiffness ||
+                 settings.contact.limit_damping != defaults.contact.limit_damping ||
+                 settings.joint_damping != defaults.joint_damping;
   FitToStep(host.TimeStep());
 }
 
@@ -128,7 +134,8 @@ void ArticulatedCharacter::FitToStep(double dt) {
     contact_k_[c] = k, contact_c_[c] = d;
   }
   if ((lowered > 0 || contacts_lowered > 0 || damping_lowered > 0) && host_) {
-    host_->Log(sdk::LogLevel::kInfo,
+    // the defaults are lowered routinely on light bodies; values the scene gave are a warning
+    host_->Log(gains_given_ ? sdk::LogLevel::kWarning : sdk::LogLevel::kInfo,
                "for a stable step of " + std::to_string(dt) + " s, the limit springs of " +
                    std::to_string(lowered) + " limited velocities, the joint damping of " +
                    std::to_string(damping_lowered) + " velocities and the springs of " +

@@ -90,6 +90,7 @@ class ArticulatedCharacter final : public sdk::Simulator, public sdk::CharacterA
   sdk::CharacterModel model_;
   Dynamics dyn_;
   ContactSettings contact_;
+  bool gains_given_ = false;  // the scene changed a contact, limit or damping value from its default
   sdk::Host* host_ = nullptr;
   std::vector<double> q0_, v0_;
   std::vector<Plane> planes_;

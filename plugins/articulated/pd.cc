@@ -87,10 +87,16 @@ void PdController::ComputeGains() {
     kd_eff_[i] = unactuated_[i] ? 0.0 : kd;
   }
   if (clamped > 0 && host_) {
-    host_->Log(sdk::LogLevel::kInfo,
-               std::to_string(clamped) +
-                   " velocities have their gains lowered to kp <= I/(4 dt^2), kd <= I/(2 dt), where "
-                   "I = 1/(H^-1)_ii, for a stable step (probe 'gains' lists them)");
+    // lowering the defaults is routine (light distal joints); lowering gains the scene gave is
+    // a change of what the user asked for, so it is a warning
+    const PdSettings defaults;
+    const bool given = !kp_list_.empty() || !kd_list_.empty() || kp_ != defaults.kp ||
+                       kd_ != defaults.kd;
+    host_->Log(given ? sdk::LogLevel::kWarning : sdk::LogLevel::kInfo,
+               std::to_string(clamped) + " velocities have their " +
+                   (given ? "given " : "default ") +
+                   "gains lowered to kp <= I/(4 dt^2), kd <= I/(2 dt), where I = 1/(H^-1)_ii, for "
+                   "a stable step (probe 'gains' lists them)");
   }
 }
 

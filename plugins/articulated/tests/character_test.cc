@@ -47,7 +47,10 @@ CharacterModel Pendulum() {
 class TestHost final : public sdk::Host {
  public:
   TestHost(sdk::Object* object, double dt) : object_(object), dt_(dt) {}
-  void Log(sdk::LogLevel, std::string_view message) override { log += std::string(message) + "\n"; }
+  void Log(sdk::LogLevel level, std::string_view message) override {
+    log += std::string(message) + "\n";
+    last_level = level;
+  }
   sdk::GeometryService& Geometry() override { std::abort(); }
   uint64_t Seed() const override { return 0; }
   const std::string& Name() const override { return name_; }
@@ -57,6 +60,7 @@ class TestHost final : public sdk::Host {
   glm::dvec3 Gravity() const override { return {0.0, 0.0, -kG}; }
   double TimeStep() const override { return dt_; }
   std::string log;
+  sdk::LogLevel last_level = sdk::LogLevel::kDebug;
 
  private:
   sdk::Object* object_;
@@ -154,6 +158,9 @@ TEST(PdController, TheGainsProbeReportsTheClampOfAGainAboveTheStableBound) {
   EXPECT_NEAR(gains[0], kp_max, 1e-9 * kp_max);  // clamped to the bound
   EXPECT_DOUBLE_EQ(gains[1], 0.5 * kd_max);      // below its bound: as given
   EXPECT_NE(host.log.find("kp <= I/(4 dt^2)"), std::string::npos) << host.log;
+  // the scene gave these gains: lowering them is a warning, and says so
+  EXPECT_EQ(host.last_level, sdk::LogLevel::kWarning);
+  EXPECT_NE(host.log.find("have their given gains lowered"), std::string::npos) << host.log;
 
   settings.kp = 0.5 * kp_max;
   settings.kd = 3.0 * kd_max;
@@ -162,6 +169,15 @@ TEST(PdController, TheGainsProbeReportsTheClampOfAGainAboveTheStableBound) {
   ASSERT_EQ(gains.size(), 2u);
   EXPECT_DOUBLE_EQ(gains[0], 0.5 * kp_max);
   EXPECT_NEAR(gains[1], kd_max, 1e-9 * kd_max);
+
+  // the defaults lowered on a light joint: routine, at info level
+  TestHost quiet(&arm, 10.0 * kDt);
+  PdSettings plain;
+  plain.target = BodyRef();
+  ASSERT_GT(plain.kp, inertia / (4.0 * 100.0 * kDt * kDt));  // the default is above this bound
+  PdController defaults(plain, quiet);
+  EXPECT_EQ(quiet.last_level, sdk::LogLevel::kInfo);
+  EXPECT_NE(quiet.log.find("have their default gains lowered"), std::string::npos) << quiet.log;
 }
 
 // ---- FitToStep: the character's own springs at a step they must survive ----
