@@ -70,11 +70,11 @@ ArticulatedCharacter::ArticulatedCharacter(const ArticulatedSettings& settings, 
   sdk::Status ok = sdk::InitialCharacterState(model_, settings.character, q0_, v0_);
   if (!ok.ok()) throw sdk::Error(ok.message());
   const ArticulatedSettings defaults;
-  gains_given_ = settings.contact.stiffness != defaults.contact.stiffness ||
-                 settings.contact.damping != defaults.contact.damping ||
-                 settings.contact.limit_stiffness != defaults.contact.limit_stiffness ||
-                 settings.contact.limit_damping != defaults.contact.limit_damping ||
-                 settings.joint_damping != defaults.joint_damping;
+  given_.contacts = settings.contact.stiffness != defaults.contact.stiffness ||
+                    settings.contact.damping != defaults.contact.damping;
+  given_.limits = settings.contact.limit_stiffness != defaults.contact.limit_stiffness ||
+                  settings.contact.limit_damping != defaults.contact.limit_damping;
+  given_.damping = settings.joint_damping != defaults.joint_damping;
   FitToStep(host.TimeStep());
 }
 
@@ -134,8 +134,11 @@ void ArticulatedCharacter::FitToStep(double dt) {
     contact_k_[c] = k, contact_c_[c] = d;
   }
   if ((lowered > 0 || contacts_lowered > 0 || damping_lowered > 0) && host_) {
-    // the defaults are lowered routinely on light bodies; values the scene gave are a warning
-    host_->Log(gains_given_ ? sdk::LogLevel::kWarning : sdk::LogLevel::kInfo,
+    // the defaults are lowered routinely on light bodies; lowering a value the scene gave is a
+    // warning
+    const bool given = (lowered > 0 && given_.limits) || (contacts_lowered > 0 && given_.contacts) ||
+                       (damping_lowered > 0 && given_.damping);
+    host_->Log(given ? sdk::LogLevel::kWarning : sdk::LogLevel::kInfo,
                "for a stable step of " + std::to_string(dt) + " s, the limit springs of " +
                    std::to_string(lowered) + " limited velocities, the joint damping of " +
                    std::to_string(damping_lowered) + " velocities and the springs of " +

@@ -90,7 +90,10 @@ class ArticulatedCharacter final : public sdk::Simulator, public sdk::CharacterA
   sdk::CharacterModel model_;
   Dynamics dyn_;
   ContactSettings contact_;
-  bool gains_given_ = false;  // the scene changed a contact, limit or damping value from its default
+  // which fitted values the scene gave (changed from their defaults)
+  struct {
+    bool contacts = false, limits = false, damping = false;
+  } given_;
   sdk::Host* host_ = nullptr;
   std::vector<double> q0_, v0_;
   std::vector<Plane> planes_;

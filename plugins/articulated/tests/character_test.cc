@@ -187,6 +187,7 @@ struct Fitted {
   std::vector<double> inertia, contact_mass;    // the bounds' inertias at the start pose
   std::vector<double> asked_damping;            // per velocity, as the model asks (after extra)
   std::vector<bool> unactuated;
+  sdk::LogLevel level = sdk::LogLevel::kDebug;  // of the fitting's log line
 };
 
 Fitted Fit(const ArticulatedSettings& settings, double dt) {
@@ -197,6 +198,7 @@ Fitted Fit(const ArticulatedSettings& settings, double dt) {
   std::vector<double> aux(static_cast<size_t>(human.Layout().naux));
   human.InitState({q, v, aux});
   Fitted f;
+  f.level = host.last_level;
   f.contact = ProbeOf(human, "contact_gains");
   f.limit = ProbeOf(human, "limit_gains");
   f.damping = ProbeOf(human, "joint_damping");
@@ -259,6 +261,11 @@ TEST(FitToStep, ContactLimitAndDampingValuesObeyTheStableBoundsAndKeepThoseBelow
   settings.contact.limit_damping = middle(probe.inertia, c_of);
   settings.joint_damping = middle(probe.inertia, c_of);
   const Fitted f = Fit(settings, kDt);
+  // values the scene gave were lowered: a warning (with only the defaults it is an info line)
+  EXPECT_EQ(f.level, sdk::LogLevel::kWarning);
+  ArticulatedSettings defaults;
+  defaults.character.model = "human";
+  EXPECT_LT(Fit(defaults, kDt).level, sdk::LogLevel::kWarning);
 
   int kept = 0, lowered = 0;
   ASSERT_EQ(f.contact.size(), 2 * f.contact_mass.size());
