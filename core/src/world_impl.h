@@ -15,6 +15,7 @@
 
 #include "choreo/core/log.h"
 #include "choreo/core/param_validation.h"
+#include "choreo/core/schema_json.h"
 #include "choreo/core/world.h"
 #include "choreo/sdk/controller.h"
 #include "choreo/sdk/environment.h"
@@ -31,24 +32,6 @@ namespace choreo::core {
 inline constexpr const char* kGroundId = "choreo.environments.ground";
 // a state value beyond this is treated as an explosion, as a NaN would be
 inline constexpr double kExplosionBound = 1e12;
-
-inline const char* KindName(ChoreoKind kind) {
-  switch (kind) {
-    case CHOREO_KIND_SIMULATOR:
-      return "simulator";
-    case CHOREO_KIND_INTEGRATOR:
-      return "integrator";
-    case CHOREO_KIND_CONTROLLER:
-      return "controller";
-    case CHOREO_KIND_ENVIRONMENT:
-      return "environment";
-    case CHOREO_KIND_MOTION_FILTER:
-      return "motion_filter";
-    case CHOREO_KIND_RENDERER:
-      return "renderer";
-  }
-  return "object";
-}
 
 // "a simulator", "an environment"
 inline std::string Article(const std::string& noun) {
