@@ -38,5 +38,6 @@ if(TARGET choreo_articulated AND CHOREO_WITH_MUJOCO)
   add_executable(choreo_bench_character character_bench.cc)
   target_link_libraries(choreo_bench_character PRIVATE choreo::core benchmark::benchmark choreo_flags
     choreo_libmujoco)
-  add_dependencies(choreo_bench_character choreo_articulated choreo_integrators choreo_environments)
+  add_dependencies(choreo_bench_character choreo_articulated choreo_mujoco choreo_integrators
+    choreo_environments)
 endif()

@@ -39,18 +39,24 @@ inline double MinOf(const std::vector<double>& values) {
   return *std::min_element(values.begin(), values.end());
 }
 
-/// The minimum and median of a benchmark's repetitions; a single run stands for both until the
-/// aggregates of its repetitions arrive.
+/// The largest of a benchmark's repetitions, registered as the "max" statistic.
+inline double MaxOf(const std::vector<double>& values) {
+  return *std::max_element(values.begin(), values.end());
+}
+
+/// The minimum, median and (with the "max" statistic registered) maximum of a benchmark's
+/// repetitions; a single run stands for all three until the aggregates of its repetitions arrive.
 template <class T>
 struct MinMedian {
-  T min{}, median{};
+  T min{}, median{}, max{};
   bool aggregated = false;
   void Take(const benchmark::BenchmarkReporter::Run& run, const T& value) {
     using Run = benchmark::BenchmarkReporter::Run;
     if (run.run_type == Run::RT_Iteration) {
-      if (!aggregated) min = median = value;
-    } else if (run.aggregate_name == "min" || run.aggregate_name == "median") {
-      (run.aggregate_name == "min" ? min : median) = value;
+      if (!aggregated) min = median = max = value;
+    } else if (run.aggregate_name == "min" || run.aggregate_name == "median" ||
+               run.aggregate_name == "max") {
+      (run.aggregate_name == "min" ? min : run.aggregate_name == "max" ? max : median) = value;
       aggregated = true;
     }
   }
