@@ -125,6 +125,24 @@ std::string ChainsAgree(int integrator) {
   return "";
 }
 
+// The timed loop of the kernel benchmarks: World::Step(1) per iteration, starting over from the
+// first state every kRestartEvery steps outside the timed region (an undamped chain under a
+// first-order integrator gains energy and would blow up; MuJoCo's data is reset the same way)
+void TimeSteps(benchmark::State& state, core::World& world) {
+  const std::string start = world.Snapshot();
+  int64_t n = 0;
+  for (auto _ : state) {
+    if (auto ok = world.Step(1); !ok.ok()) return state.SkipWithError(ok.message().c_str());
+    if (++n % kRestartEvery == 0) {
+      state.PauseTiming();
+      if (auto ok = world.Restore(start); !ok.ok()) return state.SkipWithError(ok.message().c_str());
+      state.ResumeTiming();
+    }
+  }
+  state.counters["com_z"] = 0.0;  // the CSV reporter needs one set of columns in every row
+  state.SetItemsProcessed(state.iterations());
+}
+
 void BM_KernelChain(benchmark::State& state) {
   const int integrator = static_cast<int>(state.range(0));
   // once per integrator (Google Benchmark calls this function several times)
@@ -133,20 +151,7 @@ void BM_KernelChain(benchmark::State& state) {
   if (const std::string& e = agreement[integrator]; !e.empty()) return state.SkipWithError(e.c_str());
   auto world = KernelChain(integrator);
   if (!world.ok()) return state.SkipWithError(world.status().message().c_str());
-  const std::string start = world.value()->Snapshot();
-  int64_t n = 0;
-  for (auto _ : state) {
-    if (auto ok = world.value()->Step(1); !ok.ok()) return state.SkipWithError(ok.message().c_str());
-    if (++n % kRestartEvery == 0) {
-      // an undamped chain under a first-order integrator gains energy; start over before it
-      // blows up (MuJoCo's data is reset the same way below)
-      state.PauseTiming();
-      if (auto ok = world.value()->Restore(start); !ok.ok()) return state.SkipWithError(ok.message().c_str());
-      state.ResumeTiming();
-    }
-  }
-  state.counters["com_z"] = 0.0;  // the CSV reporter needs one set of columns in every row
-  state.SetItemsProcessed(state.iterations());
+  TimeSteps(state, *world.value());
 }
 
 void BM_MujocoChain(benchmark::State& state) {
@@ -223,18 +228,7 @@ void BM_HumanFree(benchmark::State& state) {
   if (!agreement.empty()) return state.SkipWithError(agreement.c_str());
   auto world = FreeHuman(static_cast<int>(state.range(0)));
   if (!world.ok()) return state.SkipWithError(world.status().message().c_str());
-  const std::string start = world.value()->Snapshot();
-  int64_t n = 0;
-  for (auto _ : state) {
-    if (auto ok = world.value()->Step(1); !ok.ok()) return state.SkipWithError(ok.message().c_str());
-    if (++n % kRestartEvery == 0) {
-      state.PauseTiming();
-      if (auto ok = world.value()->Restore(start); !ok.ok()) return state.SkipWithError(ok.message().c_str());
-      state.ResumeTiming();
-    }
-  }
-  state.counters["com_z"] = 0.0;
-  state.SetItemsProcessed(state.iterations());
+  TimeSteps(state, *world.value());
 }
 
 void BM_HumanStanding(benchmark::State& state) {
