@@ -1,17 +1,12 @@
 // ViewerSession over a world (see view_session.h).
 #include "view_session.h"
 
+#include "choreo/core/schema_json.h"
 #include "render_output.h"
 
 namespace choreo::app {
 
-namespace {
-const char* KindName(ChoreoKind k) {
-  static const char* names[] = {"simulator", "integrator", "controller", "environment",
-                                "motion_filter", "renderer"};
-  return names[k];
-}
-}  // namespace
+using core::KindName;
 
 ViewSession::ViewSession(core::World& world, int max_frames) : world_(world), max_frames_(max_frames) {
   history_.push_back(world_.Snapshot());
