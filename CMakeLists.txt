@@ -68,6 +68,7 @@ find_package(Python3 REQUIRED COMPONENTS Interpreter Development)
 find_package(glm REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)  # annotation files beside motions
 if(CHOREO_WITH_MUJOCO)
   # Debian's mujoco::mujoco target names /usr/include/libqhull_r, which libmujoco-dev does not
   # install; the library and its headers are all we need, so wrap them ourselves.

@@ -22,6 +22,7 @@ add_library(choreo_sdk SHARED src/sdk.cc
   src/character_interface.cc  # the probes and actions every character simulator shares
   src/dynamics.cc             # double instantiations of dynamics.h
   src/kinematics.cc           # double instantiations of kinematics.h
+  src/motion.cc               # sdk::Motion: operations, annotation files, ReadMotion/WriteMotion
   ${CHOREO_SDK_HEADERS})
 add_library(choreo::sdk ALIAS choreo_sdk)
 set_target_properties(choreo_sdk PROPERTIES EXPORT_NAME sdk VERSION ${PROJECT_VERSION}
@@ -29,7 +30,8 @@ set_target_properties(choreo_sdk PROPERTIES EXPORT_NAME sdk VERSION ${PROJECT_VE
 target_include_directories(choreo_sdk PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(choreo_sdk PUBLIC glm::glm Eigen3::Eigen PRIVATE choreo_flags)
+target_link_libraries(choreo_sdk PUBLIC glm::glm Eigen3::Eigen
+  PRIVATE choreo_flags nlohmann_json::nlohmann_json)
 target_compile_features(choreo_sdk PUBLIC cxx_std_20)
 # ABI-relevant definitions are PUBLIC: they feed CHOREO_BUILD_TAG of host and plugins alike
 if(CHOREO_ENABLE_ASSERTS)

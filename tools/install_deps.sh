@@ -5,7 +5,7 @@ set -euo pipefail
 
 packages=(
   build-essential cmake ninja-build ccache pkg-config git clang-format
-  libglm-dev libeigen3-dev libsuitesparse-dev libceres-dev libmujoco-dev libmujoco-samples pybind11-dev python3-dev python3-numpy
+  libglm-dev libeigen3-dev nlohmann-json3-dev libsuitesparse-dev libceres-dev libmujoco-dev libmujoco-samples pybind11-dev python3-dev python3-numpy
   libgtest-dev libgmock-dev libbenchmark-dev libpng-dev
   libembree-dev ffmpeg
   libglfw3-dev libimgui-dev libstb-dev libgl-dev libegl-dev xvfb xauth libgl1-mesa-dri xdotool

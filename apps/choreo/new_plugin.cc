@@ -237,40 +237,56 @@ class Boulder final : public choreo::sdk::Environment {
 CHOREO_PLUGIN("@PLUGIN@", "0.1.0",
               choreo::sdk::MakeFactory<@NAME@::Boulder>("@FACTORY@", "A spherical obstacle"));
 )TPL"},
-    {"motion_filter", R"TPL(// @ID@: scales every coordinate of a motion (a starting point).
+    {"motion_filter", R"TPL(// @ID@: keeps a range of a motion's frames (a starting point).
+#include <algorithm>
+#include <string>
+
 #include <choreo/sdk/plugin.h>
 
 namespace @NAME@ {
 
-struct ScaleSettings {
-  double gain = 1.0;
+struct TrimSettings {
+  int64_t first = 0;  // first frame kept
+  int64_t count = 0;  // frames kept; 0 = to the end
 
-  static choreo::sdk::FieldList<ScaleSettings> Fields() {
+  static choreo::sdk::FieldList<TrimSettings> Fields() {
     namespace sdk = choreo::sdk;
-    return sdk::Fields<ScaleSettings>(sdk::Field("gain", &ScaleSettings::gain, "1", {-1e6, 1e6},
-                                                 "Factor applied to every coordinate."));
+    return sdk::Fields<TrimSettings>(
+        sdk::Field("first", &TrimSettings::first, {0, 1e9}, "First frame kept."),
+        sdk::Field("count", &TrimSettings::count, {0, 1e9},
+                   "Frames kept; 0 keeps every frame from `first` to the end."));
   }
 };
 
-class Scale final : public choreo::sdk::MotionFilter {
+class Trim final : public choreo::sdk::MotionFilter {
  public:
-  using Settings = ScaleSettings;
-  Scale(const ScaleSettings& s, choreo::sdk::Host&) : gain_(s.gain) {}
-  choreo::sdk::Result<choreo::sdk::Motion> Apply(const choreo::sdk::Motion& in) override {
-    choreo::sdk::Motion out = in;
-    for (double& x : out.frames) x *= gain_;
-    return out;
+  using Settings = TrimSettings;
+  Trim(const TrimSettings& s, choreo::sdk::Host&) : first_(s.first), count_(s.count) {}
+  choreo::sdk::Result<choreo::sdk::Motion> Apply(const choreo::sdk::Motion& in,
+                                                 choreo::sdk::FilterContext& context) override {
+    const size_t n = in.frame_count();
+    const size_t first = static_cast<size_t>(first_);
+    if (first >= n) {
+      return choreo::sdk::Status::Error("first = " + std::to_string(first_) + " is past the " +
+                                        std::to_string(n) + " frames of the motion");
+    }
+    const size_t count = count_ == 0 ? n - first : std::min<size_t>(count_, n - first);
+    context.Progress(1.0, 1, 0.0);
+    context.report.iterations = 1;
+    context.report.summary = "kept frames " + std::to_string(first) + " to " +
+                             std::to_string(first + count - 1);
+    return choreo::sdk::Slice(in, first, count);
   }
 
  private:
-  double gain_;
+  int64_t first_, count_;
 };
 
 }  // namespace @NAME@
 
 CHOREO_PLUGIN("@PLUGIN@", "0.1.0",
-              choreo::sdk::MakeFactory<@NAME@::Scale>("@FACTORY@",
-                                                      "Scales a motion's coordinates"));
+              choreo::sdk::MakeFactory<@NAME@::Trim>("@FACTORY@",
+                                                     "Keeps a range of a motion's frames"));
 )TPL"},
     {"renderer", R"TPL(// @ID@: draws sphere centres as dots seen from above (a starting point).
 #include <algorithm>

@@ -33,6 +33,18 @@ using core::FactoryInfo;
 using core::PluginRegistry;
 using core::World;
 
+// The kit's side of a filter run: records progress calls, cancelled from the start when asked.
+class KitFilterContext final : public sdk::FilterContext {
+ public:
+  explicit KitFilterContext(bool cancelled) : cancelled_(cancelled) {}
+  void Progress(double, int, double) override { ++calls_; }
+  bool Cancelled() const override { return cancelled_; }
+
+ private:
+  bool cancelled_;
+  int calls_ = 0;
+};
+
 // a check's verdict: empty message = pass
 struct Check {
   std::string name;
@@ -154,11 +166,23 @@ std::string CreateDetached(const FactoryInfo& f) {
       verdict = "Render left the image at the wrong size";
     }
   } else if (f.factory->kind == CHOREO_KIND_MOTION_FILTER) {
-    sdk::Motion motion;
-    motion.coordinate_names = {"x", "y"};
-    motion.frames = {0, 0, 0.1, 0.2, 0.2, 0.4};
-    auto out = static_cast<sdk::MotionFilter*>(object)->Apply(motion);
-    (void)out;  // an error is a valid answer to an arbitrary motion; a crash is not
+    // three frames of the reference arm, and the same run cancelled from the start
+    auto arm = sdk::BuiltinCharacter("rig_arm2");
+    sdk::Motion motion(std::make_shared<const sdk::CharacterModel>(arm.value()), 30.0, 3);
+    for (size_t f = 0; f < 3; ++f) {
+      for (int k = 0; k < motion.nq(); ++k) motion.frame(f)[k] = 0.1 * static_cast<double>(f + k);
+    }
+    for (bool cancel : {false, true}) {
+      KitFilterContext context(cancel);
+      auto out = static_cast<sdk::MotionFilter*>(object)->Apply(motion, context);
+      // an error is a valid answer to an arbitrary motion; a crash is not, nor a malformed result
+      if (out.ok()) {
+        if (sdk::Status s = out.value().Check(); !s.ok()) {
+          verdict = std::string("Apply") + (cancel ? " (cancelled)" : "") +
+                    " returned a malformed motion: " + s.message();
+        }
+      }
+    }
   }
   return verdict;
 }

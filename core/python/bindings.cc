@@ -386,12 +386,12 @@ PYBIND11_MODULE(_choreo, m) {
   m.def("export_bvh", [](const std::string& path, const std::string& model,
                          const std::vector<double>& frames, double fps, double scale) {
     auto character = Take(choreo::core::LoadCharacterDetached(model));
-    choreo::sdk::CharacterMotion motion;
-    motion.fps = fps;
-    motion.frames = frames;
+    choreo::sdk::Motion motion(
+        std::make_shared<const choreo::sdk::CharacterModel>(std::move(character)), fps);
+    motion.q = frames;
     choreo::sdk::BvhImportOptions options;
     options.scale = scale;
-    const auto file = Take(choreo::sdk::MotionToBvh(character, motion, options));
+    const auto file = Take(choreo::sdk::MotionToBvh(motion, options));
     const choreo::sdk::Status ok = choreo::sdk::WriteBvh(file, path);
     if (!ok.ok()) throw SceneError(ok.message());
     return py::make_tuple(file.joints.size(), file.channel_count(), file.frame_count());

@@ -616,7 +616,7 @@ Status WriteBvh(const BvhFile& file, const std::string& path) {
 // are also the body's shapes. Contact points: at every End Site tip (the bone's radius) and at the
 // origin of every body that has an End Site (the last joint of a chain: the toe base, the wrist),
 // because BVH skeletons have no heel or palm to stand on.
-Result<BvhCharacter> BvhToCharacter(const BvhFile& file, const BvhImportOptions& options) {
+Result<Motion> BvhToCharacter(const BvhFile& file, const BvhImportOptions& options) {
   if (!(options.scale > 0.0) || !std::isfinite(options.scale)) {
     return Status::Error("BVH import: scale " + Num(options.scale) +
                          " is not allowed; it must be > 0 (file units to metres)");
@@ -642,8 +642,7 @@ Result<BvhCharacter> BvhToCharacter(const BvhFile& file, const BvhImportOptions&
                          " s is not allowed; it must be > 0");
   }
 
-  BvhCharacter out;
-  CharacterModel& model = out.model;
+  CharacterModel model;
   model.name = "bvh";
   std::vector<int> body_of(nj, -1);
   // per body: the value column of each joint coordinate, and which coordinates are angles
@@ -776,12 +775,11 @@ Result<BvhCharacter> BvhToCharacter(const BvhFile& file, const BvhImportOptions&
   if (Status s = model.Validate(); !s.ok()) return s;
 
   // motion: degrees → radians, file units → metres
-  out.motion.fps = 1.0 / file.frame_time;
   const size_t frames = file.frame_count();
-  out.motion.frames.resize(frames * static_cast<size_t>(model.nq));
+  std::vector<double> coordinates(frames * static_cast<size_t>(model.nq));
   for (size_t f = 0; f < frames; ++f) {
     const double* row = file.values.data() + f * channel_count;
-    double* q = out.motion.frames.data() + f * static_cast<size_t>(model.nq);
+    double* q = coordinates.data() + f * static_cast<size_t>(model.nq);
     for (size_t b = 0; b < model.bodies.size(); ++b) {
       const int q0 = model.q_index[b];
       for (size_t k = 0; k < q_columns[b].size(); ++k) {
@@ -790,26 +788,28 @@ Result<BvhCharacter> BvhToCharacter(const BvhFile& file, const BvhImportOptions&
       }
     }
   }
+  Motion out(std::make_shared<const CharacterModel>(std::move(model)), 1.0 / file.frame_time);
+  out.q = std::move(coordinates);
   return out;
 }
 
 // End Sites: every body without children gets one, at its farthest contact point from the body
 // origin (BvhToCharacter puts one at each End Site tip), else at the farthest end of its shapes,
 // else at its origin. A body with children gets none.
-Result<BvhFile> CharacterToBvh(const CharacterModel& model_in, const CharacterMotion& motion,
-                               const BvhImportOptions& options) {
+Result<BvhFile> CharacterToBvh(const Motion& motion, const BvhImportOptions& options) {
   if (!(options.scale > 0.0) || !std::isfinite(options.scale)) {
     return Status::Error("BVH export: scale " + Num(options.scale) +
                          " is not allowed; it must be > 0 (file units to metres)");
   }
-  CharacterModel model = model_in;
+  if (!motion.model) return Status::Error("BVH export: the motion has no character model");
+  CharacterModel model = *motion.model;
   model.Finalize();
   const std::string who_model = "character '" + model.name + "'";
   const size_t nb = model.bodies.size();
   if (nb == 0) return Status::Error("BVH export: " + who_model + " has no bodies");
-  if (model.nq > 0 && motion.frames.size() % static_cast<size_t>(model.nq) != 0) {
+  if (model.nq > 0 && motion.q.size() % static_cast<size_t>(model.nq) != 0) {
     return Status::Error("BVH export: the motion of " + who_model + " holds " +
-                         std::to_string(motion.frames.size()) + " values, not a whole number of " +
+                         std::to_string(motion.q.size()) + " values, not a whole number of " +
                          std::to_string(model.nq) + "-coordinate frames");
   }
   if (!(motion.fps > 0.0) || !std::isfinite(motion.fps)) {
@@ -965,12 +965,12 @@ Result<BvhFile> CharacterToBvh(const CharacterModel& model_in, const CharacterMo
   }
 
   // motion: per frame, the bodies' channels in file order
-  const size_t frames = motion.frame_count(model);
+  const size_t frames = motion.frame_count();
   const size_t channels = file.channel_count();
   file.values.resize(frames * channels);
   std::vector<Eigen::Vector3d> hints(nb, Eigen::Vector3d::Zero());
   for (size_t f = 0; f < frames; ++f) {
-    const double* q = motion.frame(model, f);
+    const double* q = motion.frame(f);
     double* row = file.values.data() + f * channels;
     size_t col = 0;
     for (int b : body_order) {
@@ -1079,12 +1079,12 @@ Eigen::Vector3d QuaternionToEulerPrincipal(const std::array<Eigen::Vector3d, 3>&
   return SolveEuler(axes, q, nullptr);
 }
 
-BvhCharacter ToQuaternionJoints(const CharacterModel& model_in, const CharacterMotion& motion) {
-  CharacterModel model = model_in;
+Motion ToQuaternionJoints(const Motion& motion) {
+  CHOREO_ASSERT(motion.model != nullptr, "ToQuaternionJoints: the motion has no model");
+  CharacterModel model = *motion.model;
   model.Finalize();
-  BvhCharacter out;
-  out.model = model;
-  for (Body& body : out.model.bodies) {
+  auto converted = std::make_shared<CharacterModel>(model);
+  for (Body& body : converted->bodies) {
     Joint& j = body.joint;
     if (j.type == JointType::kEuler3) {
       j.type = JointType::kBall;
@@ -1097,21 +1097,23 @@ BvhCharacter ToQuaternionJoints(const CharacterModel& model_in, const CharacterM
       j.upper.clear();
     }
   }
-  out.model.Finalize();
-  out.motion.fps = motion.fps;
-  CHOREO_ASSERT(model.nq == 0 || motion.frames.size() % static_cast<size_t>(model.nq) == 0,
+  converted->Finalize();
+  Motion out(converted, motion.fps);
+  out.annotations = motion.annotations;
+  out.source = motion.source;
+  CHOREO_ASSERT(model.nq == 0 || motion.q.size() % static_cast<size_t>(model.nq) == 0,
                 "ToQuaternionJoints: the motion is not a whole number of frames of the model");
-  const size_t frames = motion.frame_count(model);
-  const size_t nq = static_cast<size_t>(out.model.nq);
-  out.motion.frames.resize(frames * nq);
+  const size_t frames = motion.frame_count();
+  const size_t nq = static_cast<size_t>(converted->nq);
+  out.q.resize(frames * nq);
   std::vector<Eigen::Quaterniond> previous(model.bodies.size(), Eigen::Quaterniond::Identity());
   for (size_t f = 0; f < frames; ++f) {
-    const double* q = motion.frame(model, f);
-    double* r = out.motion.frames.data() + f * nq;
+    const double* q = motion.frame(f);
+    double* r = out.q.data() + f * nq;
     for (size_t b = 0; b < model.bodies.size(); ++b) {
       const Body& body = model.bodies[b];
       const double* qb = q + model.q_index[b];
-      double* rb = r + out.model.q_index[b];
+      double* rb = r + converted->q_index[b];
       // keep each quaternion on the previous frame's hemisphere, so the curve stays continuous
       auto put = [&](Eigen::Quaterniond e, double* dst) {
         if (f > 0 && e.coeffs().dot(previous[b].coeffs()) < 0.0) e.coeffs() = -e.coeffs();
@@ -1145,26 +1147,28 @@ BvhCharacter ToQuaternionJoints(const CharacterModel& model_in, const CharacterM
   return out;
 }
 
-CharacterMotion ToEulerJoints(const CharacterModel& quaternion_model_in,
-                              const CharacterMotion& motion, const CharacterModel& euler_model_in) {
-  CharacterModel qm = quaternion_model_in;
-  CharacterModel em = euler_model_in;
+Motion ToEulerJoints(const Motion& motion, std::shared_ptr<const CharacterModel> euler_model) {
+  CHOREO_ASSERT(motion.model != nullptr && euler_model != nullptr,
+                "ToEulerJoints: both models are needed");
+  CharacterModel qm = *motion.model;
+  CharacterModel em = *euler_model;
   qm.Finalize();
   em.Finalize();
   CHOREO_ASSERT(qm.bodies.size() == em.bodies.size(),
                 "ToEulerJoints: the two models have different bodies");
   CHOREO_ASSERT(
-      qm.nq == 0 || motion.frames.size() % static_cast<size_t>(qm.nq) == 0,
+      qm.nq == 0 || motion.q.size() % static_cast<size_t>(qm.nq) == 0,
       "ToEulerJoints: the motion is not a whole number of frames of the quaternion model");
-  CharacterMotion out;
-  out.fps = motion.fps;
-  const size_t frames = motion.frame_count(qm);
+  Motion out(std::move(euler_model), motion.fps);
+  out.annotations = motion.annotations;
+  out.source = motion.source;
+  const size_t frames = motion.frame_count();
   const size_t nq = static_cast<size_t>(em.nq);
-  out.frames.resize(frames * nq);
+  out.q.resize(frames * nq);
   std::vector<Eigen::Vector3d> hint(em.bodies.size(), Eigen::Vector3d::Zero());
   for (size_t f = 0; f < frames; ++f) {
-    const double* q = motion.frame(qm, f);
-    double* r = out.frames.data() + f * nq;
+    const double* q = motion.frame(f);
+    double* r = out.q.data() + f * nq;
     for (size_t b = 0; b < em.bodies.size(); ++b) {
       const Body& eb = em.bodies[b];
       const Body& qb_body = qm.bodies[b];
@@ -1211,10 +1215,10 @@ Result<CharacterModel> LoadCharacter(Host& host, std::string_view model) {
   if (EndsWithIgnoreCase(value, ".bvh")) {
     Result<BvhFile> file = ReadBvh(value);
     if (!file.ok()) return Status::Error("model '" + value + "': " + file.status().message());
-    Result<BvhCharacter> character = BvhToCharacter(file.value());
+    Result<Motion> character = BvhToCharacter(file.value());
     if (!character.ok())
       return Status::Error("model '" + value + "': " + character.status().message());
-    CharacterModel out = std::move(character.value().model);
+    CharacterModel out = *character.value().model;
     // the name is the file's stem: ".../walk.bvh" → "walk"
     const size_t slash = value.find_last_of("/\\");
     out.name = value.substr(slash == std::string::npos ? 0 : slash + 1);

@@ -1,8 +1,10 @@
 // MotionToBvh: any character's motion as a BVH file. CharacterToBvh writes only what BVH holds
 // directly (fixed joints, hinges about +x/+y/+z in unrotated frames, euler3, a free_euler root);
-// this converts everything else first: ball joints and other hinges become euler3 joints (axes
-// Z, X, Y, the usual motion-capture order) whose angles give the same rotation, a free root
-// becomes a free_euler root turned for a Y-up file.
+// this converts everything else first: ball joints and other hinges become euler3 joints whose
+// angles give the same rotation, a free root becomes a free_euler root turned for a Y-up file.
+// A ball or free joint keeps the axis order its `axes` name when they are x, y and z in some order
+// (ToQuaternionJoints leaves a BVH joint's channel order there, so a file read and written keeps
+// its channels); otherwise, and for hinges, Z, X, Y, the usual motion-capture order.
 #include <cmath>
 
 #include "choreo/sdk/bvh.h"
@@ -14,6 +16,17 @@ namespace {
 const std::array<Eigen::Vector3d, 3> kZxy{Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitX(),
                                           Eigen::Vector3d::UnitY()};
 
+// True when `axes` are +x, +y and +z in some order: a BVH channel order.
+bool ChannelOrder(const std::array<Eigen::Vector3d, 3>& axes) {
+  int seen = 0;
+  for (const Eigen::Vector3d& a : axes) {
+    for (int k = 0; k < 3; ++k) {
+      if (a == Eigen::Vector3d::Unit(k)) seen |= 1 << k;
+    }
+  }
+  return seen == 7;
+}
+
 bool PlainChannel(const Body& body) {
   const Eigen::Vector3d& a = body.joint.axis;
   const bool unit = (a - Eigen::Vector3d::UnitX()).norm() == 0.0 ||
@@ -24,35 +37,37 @@ bool PlainChannel(const Body& body) {
 
 }  // namespace
 
-Result<BvhFile> MotionToBvh(const CharacterModel& model_in, const CharacterMotion& motion,
-                            const BvhImportOptions& options) {
-  CharacterModel model = model_in;
+Result<BvhFile> MotionToBvh(const Motion& motion, const BvhImportOptions& options) {
+  if (!motion.model) return Status::Error("BVH export: the motion has no character model");
+  CharacterModel model = *motion.model;
   model.Finalize();
-  if (model.nq == 0 || motion.frames.size() % static_cast<size_t>(model.nq) != 0) {
+  if (model.nq == 0 || motion.q.size() % static_cast<size_t>(model.nq) != 0) {
     return Status::Error("BVH export of '" + model.name + "': the motion holds " +
-                         std::to_string(motion.frames.size()) + " values, not a whole number of " +
+                         std::to_string(motion.q.size()) + " values, not a whole number of " +
                          std::to_string(model.nq) + "-coordinate frames");
   }
   // 1. quaternion joints → Euler joints (the template says which order)
-  CharacterModel euler = model;
+  auto euler_ptr = std::make_shared<CharacterModel>(model);
+  CharacterModel& euler = *euler_ptr;
   const Eigen::Quaterniond up =
       options.y_up ? Eigen::Quaterniond(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitX()))
                    : Eigen::Quaterniond::Identity();
   for (Body& b : euler.bodies) {
     if (b.joint.type == JointType::kBall) {
       b.joint.type = JointType::kEuler3;
-      b.joint.axes = kZxy;
+      if (!ChannelOrder(b.joint.axes)) b.joint.axes = kZxy;
     } else if (b.joint.type == JointType::kFree) {
       b.joint.type = JointType::kFreeEuler;
-      b.joint.axes = kZxy;
+      if (!ChannelOrder(b.joint.axes)) b.joint.axes = kZxy;
       b.offset = Eigen::Vector3d::Zero();
       b.orientation = up;  // BVH positions run along the file's axes
     }
   }
   euler.Finalize();
-  CharacterMotion m = ToEulerJoints(model, motion, euler);
+  Motion m = ToEulerJoints(motion, euler_ptr);
   // 2. hinges BVH cannot write as one channel → euler3 with the same rotation
-  CharacterModel out = euler;
+  auto out_ptr = std::make_shared<CharacterModel>(euler);
+  CharacterModel& out = *out_ptr;
   std::vector<size_t> hinge_bodies;
   for (size_t b = 0; b < out.bodies.size(); ++b) {
     Body& body = out.bodies[b];
@@ -66,14 +81,13 @@ Result<BvhFile> MotionToBvh(const CharacterModel& model_in, const CharacterMotio
   }
   if (!hinge_bodies.empty()) {
     out.Finalize();
-    const size_t frames = m.frame_count(euler);
-    CharacterMotion wide;
-    wide.fps = m.fps;
-    wide.frames.resize(frames * static_cast<size_t>(out.nq));
+    const size_t frames = m.frame_count();
+    Motion wide(out_ptr, m.fps);
+    wide.q.resize(frames * static_cast<size_t>(out.nq));
     std::vector<Eigen::Vector3d> hint(out.bodies.size(), Eigen::Vector3d::Zero());
     for (size_t f = 0; f < frames; ++f) {
-      const double* src = m.frame(euler, f);
-      double* dst = wide.frames.data() + f * static_cast<size_t>(out.nq);
+      const double* src = m.frame(f);
+      double* dst = wide.q.data() + f * static_cast<size_t>(out.nq);
       for (size_t b = 0; b < out.bodies.size(); ++b) {
         const JointType from = euler.bodies[b].joint.type, to = out.bodies[b].joint.type;
         const double* s = src + euler.q_index[b];
@@ -90,7 +104,7 @@ Result<BvhFile> MotionToBvh(const CharacterModel& model_in, const CharacterMotio
     }
     m = std::move(wide);
   }
-  return CharacterToBvh(out, m, options);
+  return CharacterToBvh(m, options);
 }
 
 }  // namespace choreo::sdk

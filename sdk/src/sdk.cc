@@ -251,6 +251,7 @@ Integrator::~Integrator() = default;
 Controller::~Controller() = default;
 Environment::~Environment() = default;
 MotionFilter::~MotionFilter() = default;
+FilterContext::~FilterContext() = default;
 Renderer::~Renderer() = default;
 Host::~Host() = default;
 GeometryService::~GeometryService() = default;

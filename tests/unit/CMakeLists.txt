@@ -25,6 +25,7 @@ target_link_libraries(choreo_kernel_tests PRIVATE choreo::core choreo_flags GTes
 target_include_directories(choreo_kernel_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
 target_compile_definitions(choreo_kernel_tests PRIVATE
   CHOREO_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
+  CHOREO_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
   CHOREO_TEST_PLUGIN_DIR="${CHOREO_TEST_PLUGIN_DIR}"
   CHOREO_BUILD_PLUGIN_DIR="${CHOREO_PLUGIN_OUTPUT_DIR}")
 add_dependencies(choreo_kernel_tests choreo_test_plugins choreo_integrators choreo_particles
@@ -44,6 +45,7 @@ add_executable(choreo_unit_tests
   sdk/character_test.cc
   sdk/bvh_export_test.cc
   sdk/bvh_test.cc
+  sdk/motion_test.cc
   sdk/dynamics_test.cc
   sdk/kinematics_test.cc
   sdk/manifold_test.cc
@@ -86,6 +88,7 @@ if(CHOREO_WITH_CERES)
 endif()
 target_compile_definitions(choreo_unit_tests PRIVATE
   CHOREO_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
+  CHOREO_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
   CHOREO_TEST_PLUGIN_DIR="${CHOREO_TEST_PLUGIN_DIR}"
   CHOREO_BUILD_PLUGIN_DIR="${CHOREO_PLUGIN_OUTPUT_DIR}")
 add_dependencies(choreo_unit_tests choreo_test_plugins choreo_integrators choreo_particles

@@ -52,6 +52,7 @@ CHOREO_SLOT_COUNTER(Integrator)
 CHOREO_SLOT_COUNTER(Controller)
 CHOREO_SLOT_COUNTER(Environment)
 CHOREO_SLOT_COUNTER(MotionFilter)
+CHOREO_SLOT_COUNTER(FilterContext)
 CHOREO_SLOT_COUNTER(Renderer)
 CHOREO_SLOT_COUNTER(Host)
 CHOREO_SLOT_COUNTER(GeometryService)
@@ -165,6 +166,8 @@ std::string ActualLayout() {
   SIZE(ViewerOptions);
   SIZE(CharacterModel);
   SIZE(Motion);
+  SIZE(MotionAnnotation);
+  SIZE(FilterReport);
   // ---- virtual-function order of every interface ----
   VSLOT(Object, Layout);
   VSLOT(Object, InitState);
@@ -197,6 +200,9 @@ std::string ActualLayout() {
   VCOUNT(Environment);
   VSLOT(MotionFilter, Apply);
   VCOUNT(MotionFilter);
+  VSLOT(FilterContext, Progress);
+  VSLOT(FilterContext, Cancelled);
+  VCOUNT(FilterContext);
   VSLOT(Renderer, Render);
   VCOUNT(Renderer);
   VSLOT(Host, Log);
@@ -261,6 +267,10 @@ const char* ExpectedLayout(unsigned version) {
     case 2:
       return
 #include "abi_layout_v2.inc"
+          ;
+    case 3:
+      return
+#include "abi_layout_v3.inc"
           ;
     default:
       return nullptr;

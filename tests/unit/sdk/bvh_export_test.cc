@@ -16,8 +16,7 @@ TEST(BvhExport, TheHumansMotionRoundTripsThroughBvh) {
   ASSERT_TRUE(human.ok()) << human.status().message();
   const CharacterModel& m = human.value();
   // a smooth motion: every velocity swings, the root walks and turns
-  CharacterMotion motion;
-  motion.fps = 30.0;
+  Motion motion(std::make_shared<const CharacterModel>(m), 30.0);
   const int frames = 12;
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> amp(-0.6, 0.6);
@@ -29,21 +28,21 @@ TEST(BvhExport, TheHumansMotionRoundTripsThroughBvh) {
     std::vector<double> v(a);
     for (double& x : v) x *= std::sin(0.3 * f);
     m.Integrate(q.data(), v.data(), 1.0);
-    motion.frames.insert(motion.frames.end(), q.begin(), q.end());
+    motion.q.insert(motion.q.end(), q.begin(), q.end());
   }
-  auto file = MotionToBvh(m, motion);
+  auto file = MotionToBvh(motion);
   ASSERT_TRUE(file.ok()) << file.status().message();
   EXPECT_EQ(file.value().frame_count(), static_cast<size_t>(frames));
   auto parsed = ParseBvh(WriteBvhText(file.value()), "human.bvh");
   ASSERT_TRUE(parsed.ok()) << parsed.status().message();
   auto back = BvhToCharacter(parsed.value());
   ASSERT_TRUE(back.ok()) << back.status().message();
-  const CharacterModel& b = back.value().model;
+  const CharacterModel& b = *back.value().model;
   double worst = 0.0;
   for (int f = 0; f < frames; ++f) {
     Kinematics<double> k0, k1;
-    ForwardKinematics(m, motion.frame(m, static_cast<size_t>(f)), k0);
-    ForwardKinematics(b, back.value().motion.frame(b, static_cast<size_t>(f)), k1);
+    ForwardKinematics(m, motion.frame(static_cast<size_t>(f)), k0);
+    ForwardKinematics(b, back.value().frame(static_cast<size_t>(f)), k1);
     for (size_t i = 0; i < m.bodies.size(); ++i) {
       const int j = b.FindBody(m.bodies[i].name);
       ASSERT_GE(j, 0) << m.bodies[i].name;
@@ -61,9 +60,9 @@ TEST(BvhExport, TheHumansMotionRoundTripsThroughBvh) {
 TEST(BvhExport, RefusesAMotionOfTheWrongLength) {
   auto human = BuiltinCharacter("human");
   ASSERT_TRUE(human.ok());
-  CharacterMotion motion;
-  motion.frames.assign(static_cast<size_t>(human.value().nq) + 1, 0.0);
-  auto file = MotionToBvh(human.value(), motion);
+  Motion motion(std::make_shared<const CharacterModel>(human.value()), 30.0);
+  motion.q.assign(static_cast<size_t>(human.value().nq) + 1, 0.0);
+  auto file = MotionToBvh(motion);
   ASSERT_FALSE(file.ok());
   EXPECT_NE(file.status().message().find("not a whole number of 54-coordinate frames"), std::string::npos)
       << file.status().message();

@@ -152,16 +152,16 @@ std::string AllOrdersText(int frames, uint32_t seed) {
 }
 
 // Checks that the character's forward kinematics is the BVH's, turned Y-up → Z-up and scaled.
-void ExpectSameKinematics(const BvhFile& file, const BvhCharacter& character, double scale) {
+void ExpectSameKinematics(const BvhFile& file, const Motion& character, double scale) {
   const Eigen::Matrix3d up =
       Eigen::AngleAxisd(kPi / 2.0, Eigen::Vector3d::UnitX()).toRotationMatrix();
   Kinematics<double> kin;
   for (size_t f = 0; f < file.frame_count(); ++f) {
     const std::vector<Pose<double>> bvh = BvhPoses(file, f);
-    ForwardKinematics(character.model, character.motion.frame(character.model, f), kin);
+    ForwardKinematics(*character.model, character.frame(f), kin);
     for (size_t j = 0; j < file.joints.size(); ++j) {
       if (file.joints[j].end_site) continue;
-      const int b = character.model.FindBody(file.joints[j].name);
+      const int b = character.model->FindBody(file.joints[j].name);
       ASSERT_GE(b, 0) << file.joints[j].name;
       const Pose<double>& pose = kin.body[static_cast<size_t>(b)];
       EXPECT_LT((pose.p - up * bvh[j].p * scale).norm(), 1e-12)
@@ -477,14 +477,14 @@ TEST(BvhErrors, StructureErrors) {
 
 TEST(BvhToCharacter, TheWalkFileBecomesAValidCharacter) {
   const BvhFile file = ReadWalk();
-  Result<BvhCharacter> c = BvhToCharacter(file);
+  Result<Motion> c = BvhToCharacter(file);
   ASSERT_TRUE(c.ok()) << c.status().message();
-  CharacterModel model = c->model;
+  CharacterModel model = *c->model;
   ASSERT_TRUE(model.Validate().ok()) << model.Validate().message();
   EXPECT_EQ(model.nq, kWalkChannels);
   EXPECT_EQ(model.bodies.size(), static_cast<size_t>(kWalkJoints));
-  EXPECT_EQ(c->motion.frame_count(model), static_cast<size_t>(kWalkFrames));
-  EXPECT_DOUBLE_EQ(c->motion.fps, 1.0 / 0.0333333);
+  EXPECT_EQ(c->frame_count(), static_cast<size_t>(kWalkFrames));
+  EXPECT_DOUBLE_EQ(c->fps, 1.0 / 0.0333333);
   // a person-sized mass from the capsules (1.7 m tall, 1000 kg/m³)
   EXPECT_GT(model.TotalMass(), 10.0);
   EXPECT_LT(model.TotalMass(), 200.0);
@@ -507,7 +507,7 @@ TEST(BvhToCharacter, TheWalkFileBecomesAValidCharacter) {
   EXPECT_EQ(forearm.joint.axes[2], Eigen::Vector3d::UnitX());
   EXPECT_EQ(forearm.offset, Eigen::Vector3d(-27.6, 0.0, 0.0) * 0.01);
   // root coordinates: the file's numbers, scaled, x y z; then the angles in radians
-  const double* q0 = c->motion.frame(model, 0);
+  const double* q0 = c->frame(0);
   EXPECT_EQ(q0[0], file.values[0] * 0.01);
   EXPECT_EQ(q0[1], file.values[1] * 0.01);
   EXPECT_EQ(q0[2], file.values[2] * 0.01);
@@ -527,15 +527,15 @@ TEST(BvhToCharacter, TheWalkFileBecomesAValidCharacter) {
 
 TEST(BvhToCharacter, ForwardKinematicsIsTheBvhHierarchyTurnedZUp) {
   const BvhFile file = ReadWalk();
-  Result<BvhCharacter> c = BvhToCharacter(file);
+  Result<Motion> c = BvhToCharacter(file);
   ASSERT_TRUE(c.ok()) << c.status().message();
   ExpectSameKinematics(file, c.value(), 0.01);
   // standing: the head is above the hips above the toes, in +z
   Kinematics<double> kin;
-  ForwardKinematics(c->model, c->motion.frame(c->model, 0), kin);
-  const double head = kin.body[static_cast<size_t>(c->model.FindBody("Head"))].p.z();
+  ForwardKinematics(*c->model, c->frame(0), kin);
+  const double head = kin.body[static_cast<size_t>(c->model->FindBody("Head"))].p.z();
   const double hips = kin.body[0].p.z();
-  const double toe = kin.body[static_cast<size_t>(c->model.FindBody("LeftToeBase"))].p.z();
+  const double toe = kin.body[static_cast<size_t>(c->model->FindBody("LeftToeBase"))].p.z();
   EXPECT_GT(head, hips + 0.4);
   EXPECT_GT(hips, toe + 0.6);
 }
@@ -547,18 +547,18 @@ TEST(BvhToCharacter, AllSixEulerOrdersImportAndExport) {
     BvhImportOptions options;
     options.y_up = y_up;
     options.scale = 0.025;
-    Result<BvhCharacter> c = BvhToCharacter(file.value(), options);
+    Result<Motion> c = BvhToCharacter(file.value(), options);
     ASSERT_TRUE(c.ok()) << c.status().message();
     for (int k = 0; k < 6; ++k) {
-      const Body& body = c->model.bodies[static_cast<size_t>(k + 1)];
+      const Body& body = c->model->bodies[static_cast<size_t>(k + 1)];
       EXPECT_EQ(body.joint.axes, Axes(kOrders[k])) << kOrders[k];
     }
     // the root's translation coordinates are x, y, z though the file lists z x y
-    EXPECT_EQ(c->motion.frames[0], file->values[1] * 0.025);
-    EXPECT_EQ(c->motion.frames[1], file->values[2] * 0.025);
-    EXPECT_EQ(c->motion.frames[2], file->values[0] * 0.025);
+    EXPECT_EQ(c->q[0], file->values[1] * 0.025);
+    EXPECT_EQ(c->q[1], file->values[2] * 0.025);
+    EXPECT_EQ(c->q[2], file->values[0] * 0.025);
     if (y_up) ExpectSameKinematics(file.value(), c.value(), 0.025);
-    Result<BvhFile> back = CharacterToBvh(c->model, c->motion, options);
+    Result<BvhFile> back = CharacterToBvh(c.value(), options);
     ASSERT_TRUE(back.ok()) << back.status().message();
     ASSERT_EQ(back->joints.size(), file->joints.size());
     for (size_t j = 1; j < file->joints.size(); ++j)
@@ -584,15 +584,15 @@ TEST(BvhToCharacter, OneRotationIsRevoluteNoneIsFixed) {
       "MOTION\nFrames: 2\nFrame Time: 0.5\n30\n-45.5\n",
       "hinge.bvh");
   ASSERT_TRUE(file.ok()) << file.status().message();
-  Result<BvhCharacter> c = BvhToCharacter(file.value());
+  Result<Motion> c = BvhToCharacter(file.value());
   ASSERT_TRUE(c.ok()) << c.status().message();
-  EXPECT_EQ(c->model.bodies[0].joint.type, JointType::kFixed);
-  EXPECT_EQ(c->model.bodies[1].joint.type, JointType::kRevolute);
-  EXPECT_EQ(c->model.bodies[1].joint.axis, Eigen::Vector3d::UnitY());
-  EXPECT_EQ(c->model.nq, 1);
-  EXPECT_DOUBLE_EQ(c->motion.frames[1], -45.5 * kPi / 180.0);
+  EXPECT_EQ(c->model->bodies[0].joint.type, JointType::kFixed);
+  EXPECT_EQ(c->model->bodies[1].joint.type, JointType::kRevolute);
+  EXPECT_EQ(c->model->bodies[1].joint.axis, Eigen::Vector3d::UnitY());
+  EXPECT_EQ(c->model->nq, 1);
+  EXPECT_DOUBLE_EQ(c->q[1], -45.5 * kPi / 180.0);
   ExpectSameKinematics(file.value(), c.value(), 0.01);
-  Result<BvhFile> back = CharacterToBvh(c->model, c->motion);
+  Result<BvhFile> back = CharacterToBvh(c.value());
   ASSERT_TRUE(back.ok()) << back.status().message();
   EXPECT_EQ(back->joints[1].channels, std::vector<BvhChannel>{BvhChannel::kYrotation});
   EXPECT_TRUE(back->joints[0].channels.empty());
@@ -613,7 +613,7 @@ TEST(BvhToCharacter, RefusesChannelSetsNoJointHasAndNamesTheJoint) {
         std::string("1 Xposition")}) {
     Result<BvhFile> file = ParseBvh(head + channels + tail, "bad.bvh");
     ASSERT_TRUE(file.ok()) << file.status().message();
-    Result<BvhCharacter> c = BvhToCharacter(file.value());
+    Result<Motion> c = BvhToCharacter(file.value());
     ASSERT_FALSE(c.ok()) << channels;
     EXPECT_THAT(c.status().message(),
                 HasSubstr("BVH joint 'elbow': channels " + channels.substr(2) +
@@ -629,14 +629,14 @@ TEST(BvhToCharacter, ABodyWithOnlyAZeroLengthBoneStillHasMass) {
       "MOTION\nFrames: 1\nFrame Time: 0.1\n1 2 3\n",
       "point.bvh");
   ASSERT_TRUE(file.ok()) << file.status().message();
-  Result<BvhCharacter> c = BvhToCharacter(file.value());
+  Result<Motion> c = BvhToCharacter(file.value());
   ASSERT_TRUE(c.ok()) << c.status().message();
-  for (const Body& body : c->model.bodies) {
+  for (const Body& body : c->model->bodies) {
     EXPECT_NEAR(body.mass, 1000.0 * 4.0 / 3.0 * kPi * 0.02 * 0.02 * 0.02, 1e-15) << body.name;
     EXPECT_NEAR(body.inertia(0, 0), 0.4 * body.mass * 0.02 * 0.02, 1e-18);
     EXPECT_TRUE(body.com.isZero());
   }
-  CharacterModel model = c->model;
+  CharacterModel model = *c->model;
   EXPECT_TRUE(model.Validate().ok()) << model.Validate().message();
 }
 
@@ -650,9 +650,9 @@ TEST(BvhToCharacter, CapsuleMassAndInertiaAreTheClosedForm) {
   ASSERT_TRUE(file.ok()) << file.status().message();
   BvhImportOptions options;
   options.y_up = false;
-  Result<BvhCharacter> c = BvhToCharacter(file.value(), options);
+  Result<Motion> c = BvhToCharacter(file.value(), options);
   ASSERT_TRUE(c.ok()) << c.status().message();
-  const Body& b = c->model.bodies[0];
+  const Body& b = c->model->bodies[0];
   const double r = 0.06, L = 0.5, rho = 1000.0;
   const double mc = rho * kPi * r * r * L, mh = rho * 4.0 / 3.0 * kPi * r * r * r;
   EXPECT_NEAR(b.mass, mc + mh, 1e-12);
@@ -671,7 +671,7 @@ TEST(BvhToCharacter, RefusesBadOptions) {
   const BvhFile file = ReadWalk();
   BvhImportOptions options;
   options.scale = 0.0;
-  Result<BvhCharacter> c = BvhToCharacter(file, options);
+  Result<Motion> c = BvhToCharacter(file, options);
   ASSERT_FALSE(c.ok());
   EXPECT_THAT(c.status().message(), HasSubstr("scale 0 is not allowed; it must be > 0"));
   options = {};
@@ -685,9 +685,9 @@ TEST(BvhToCharacter, RefusesBadOptions) {
 
 TEST(CharacterToBvh, InvertsBvhToCharacter) {
   const BvhFile file = ReadWalk();
-  Result<BvhCharacter> c = BvhToCharacter(file);
+  Result<Motion> c = BvhToCharacter(file);
   ASSERT_TRUE(c.ok()) << c.status().message();
-  Result<BvhFile> back = CharacterToBvh(c->model, c->motion);
+  Result<BvhFile> back = CharacterToBvh(c.value());
   ASSERT_TRUE(back.ok()) << back.status().message();
   ASSERT_EQ(back->joints.size(), file.joints.size());
   for (size_t j = 0; j < file.joints.size(); ++j) {
@@ -709,21 +709,23 @@ TEST(CharacterToBvh, InvertsBvhToCharacter) {
 
 TEST(CharacterToBvh, FoldsABodyOrientationIntoTheAngles) {
   // an euler3 body with a turned rest frame still exports: its angles are re-solved
-  Result<BvhCharacter> c = BvhToCharacter(ReadWalk());
+  Result<Motion> c = BvhToCharacter(ReadWalk());
   ASSERT_TRUE(c.ok());
-  BvhCharacter turned = c.value();
-  const int neck = turned.model.FindBody("Neck");
-  turned.model.bodies[static_cast<size_t>(neck)].orientation =
+  Motion turned = c.value();
+  auto turned_model = std::make_shared<CharacterModel>(*turned.model);
+  const int neck = turned_model->FindBody("Neck");
+  turned_model->bodies[static_cast<size_t>(neck)].orientation =
       Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Eigen::Vector3d(1, 2, 3).normalized()));
-  ASSERT_TRUE(turned.model.Validate().ok());
-  Result<BvhFile> file = CharacterToBvh(turned.model, turned.motion);
+  ASSERT_TRUE(turned_model->Validate().ok());
+  turned.model = turned_model;
+  Result<BvhFile> file = CharacterToBvh(turned);
   ASSERT_TRUE(file.ok()) << file.status().message();
-  Result<BvhCharacter> again = BvhToCharacter(file.value());
+  Result<Motion> again = BvhToCharacter(file.value());
   ASSERT_TRUE(again.ok());
   Kinematics<double> a, b;
-  for (size_t f = 0; f < turned.motion.frame_count(turned.model); ++f) {
-    ForwardKinematics(turned.model, turned.motion.frame(turned.model, f), a);
-    ForwardKinematics(again->model, again->motion.frame(again->model, f), b);
+  for (size_t f = 0; f < turned.frame_count(); ++f) {
+    ForwardKinematics(*turned.model, turned.frame(f), a);
+    ForwardKinematics(*again->model, again->frame(f), b);
     for (size_t k = 0; k < a.body.size(); ++k) {
       EXPECT_LT((a.body[k].p - b.body[k].p).norm(), 1e-12);
       EXPECT_LT((a.body[k].R - b.body[k].R).norm(), 1e-12);
@@ -732,27 +734,30 @@ TEST(CharacterToBvh, FoldsABodyOrientationIntoTheAngles) {
 }
 
 TEST(CharacterToBvh, RefusesJointsBvhCannotHold) {
-  Result<BvhCharacter> c = BvhToCharacter(ReadWalk());
+  Result<Motion> c = BvhToCharacter(ReadWalk());
   ASSERT_TRUE(c.ok());
-  const BvhCharacter q = ToQuaternionJoints(c->model, c->motion);
-  Result<BvhFile> file = CharacterToBvh(q.model, q.motion);
+  const Motion q = ToQuaternionJoints(c.value());
+  Result<BvhFile> file = CharacterToBvh(q);
   ASSERT_FALSE(file.ok());
   EXPECT_THAT(file.status().message(),
               HasSubstr("body 'Hips', joint 'Hips' (free): BVH has no free joint; allowed: "
                         "fixed, revolute, euler3, free_euler"));
-  BvhCharacter bad = c.value();
-  bad.model.bodies[3].joint.axes[1] = -Eigen::Vector3d::UnitX();
-  file = CharacterToBvh(bad.model, bad.motion);
+  Motion bad = c.value();
+  auto bad_model = std::make_shared<CharacterModel>(*c->model);
+  bad_model->bodies[3].joint.axes[1] = -Eigen::Vector3d::UnitX();
+  bad.model = bad_model;
+  file = CharacterToBvh(bad);
   ASSERT_FALSE(file.ok());
   EXPECT_THAT(file.status().message(),
               HasSubstr("body 'Neck', joint 'Neck' (euler3): axes[1] (-1, 0, 0) cannot be a "
                         "BVH channel; allowed: exactly (1, 0, 0), (0, 1, 0) or (0, 0, 1)"));
-  bad = c.value();
-  bad.model.bodies[3].joint.type = JointType::kRevolute;
-  bad.model.bodies[3].joint.axis = Eigen::Vector3d(1, 1, 0).normalized();
-  bad.model.Finalize();
-  bad.motion.frames.assign(static_cast<size_t>(bad.model.nq), 0.0);
-  file = CharacterToBvh(bad.model, bad.motion);
+  bad_model = std::make_shared<CharacterModel>(*c->model);
+  bad_model->bodies[3].joint.type = JointType::kRevolute;
+  bad_model->bodies[3].joint.axis = Eigen::Vector3d(1, 1, 0).normalized();
+  bad_model->Finalize();
+  bad.model = bad_model;
+  bad.q.assign(static_cast<size_t>(bad_model->nq), 0.0);
+  file = CharacterToBvh(bad);
   ASSERT_FALSE(file.ok());
   EXPECT_THAT(file.status().message(),
               HasSubstr("joint 'Neck' (revolute): axis (0.707107, 0.707107, 0) cannot be a "
@@ -846,20 +851,20 @@ TEST(BvhQuaternionJoints, ForwardKinematicsAgreesWithTheEulerModel) {
   for (const std::string& text : {WalkText(), AllOrdersText(30, 5)}) {
     Result<BvhFile> file = ParseBvh(text, "f.bvh");
     ASSERT_TRUE(file.ok());
-    Result<BvhCharacter> e = BvhToCharacter(file.value());
+    Result<Motion> e = BvhToCharacter(file.value());
     ASSERT_TRUE(e.ok());
-    const BvhCharacter q = ToQuaternionJoints(e->model, e->motion);
-    CharacterModel qm = q.model;
+    const Motion q = ToQuaternionJoints(e.value());
+    CharacterModel qm = *q.model;
     ASSERT_TRUE(qm.Validate().ok()) << qm.Validate().message();
     EXPECT_EQ(qm.bodies[0].joint.type, JointType::kFree);
     EXPECT_EQ(qm.bodies[1].joint.type, JointType::kBall);
-    EXPECT_EQ(qm.nv, e->model.nv);
-    EXPECT_EQ(qm.nq, e->model.nq + 1 + static_cast<int>(qm.bodies.size()) - 1);
-    ASSERT_EQ(q.motion.frame_count(qm), e->motion.frame_count(e->model));
+    EXPECT_EQ(qm.nv, e->model->nv);
+    EXPECT_EQ(qm.nq, e->model->nq + 1 + static_cast<int>(qm.bodies.size()) - 1);
+    ASSERT_EQ(q.frame_count(), e->frame_count());
     Kinematics<double> ke, kq;
-    for (size_t f = 0; f < q.motion.frame_count(qm); ++f) {
-      ForwardKinematics(e->model, e->motion.frame(e->model, f), ke);
-      ForwardKinematics(qm, q.motion.frame(qm, f), kq);
+    for (size_t f = 0; f < q.frame_count(); ++f) {
+      ForwardKinematics(*e->model, e->frame(f), ke);
+      ForwardKinematics(qm, q.frame(f), kq);
       for (size_t b = 0; b < ke.body.size(); ++b) {
         EXPECT_LT((ke.body[b].p - kq.body[b].p).norm(), 1e-12) << "frame " << f << " body " << b;
         EXPECT_LT((ke.body[b].R - kq.body[b].R).norm(), 1e-12) << "frame " << f << " body " << b;
@@ -871,30 +876,29 @@ TEST(BvhQuaternionJoints, ForwardKinematicsAgreesWithTheEulerModel) {
 TEST(BvhQuaternionJoints, BackToEulerRecoversTheAnglesWithin1e12) {
   // the walk: a continuous motion within the principal ranges comes back as it was
   {
-    Result<BvhCharacter> e = BvhToCharacter(ReadWalk());
+    Result<Motion> e = BvhToCharacter(ReadWalk());
     ASSERT_TRUE(e.ok());
-    const BvhCharacter q = ToQuaternionJoints(e->model, e->motion);
-    const CharacterMotion back = ToEulerJoints(q.model, q.motion, e->model);
-    EXPECT_EQ(back.fps, e->motion.fps);
-    ASSERT_EQ(back.frames.size(), e->motion.frames.size());
-    for (size_t i = 0; i < back.frames.size(); ++i)
-      EXPECT_NEAR(back.frames[i], e->motion.frames[i], 1e-12) << i;
+    const Motion q = ToQuaternionJoints(e.value());
+    const Motion back = ToEulerJoints(q, e->model);
+    EXPECT_EQ(back.fps, e->fps);
+    ASSERT_EQ(back.q.size(), e->q.size());
+    for (size_t i = 0; i < back.q.size(); ++i) EXPECT_NEAR(back.q[i], e->q[i], 1e-12) << i;
   }
   // random poses in all six orders (outer angles within ±179°, middle within ±84°), each one
   // converted alone so its hint is zero
   Result<BvhFile> file = ParseBvh(AllOrdersText(200, 9), "orders.bvh");
   ASSERT_TRUE(file.ok());
-  Result<BvhCharacter> e = BvhToCharacter(file.value());
+  Result<Motion> e = BvhToCharacter(file.value());
   ASSERT_TRUE(e.ok());
-  const size_t nq = static_cast<size_t>(e->model.nq);
-  for (size_t f = 0; f < e->motion.frame_count(e->model); ++f) {
-    CharacterMotion one;
-    one.frames.assign(e->motion.frames.begin() + static_cast<long>(f * nq),
-                      e->motion.frames.begin() + static_cast<long>((f + 1) * nq));
-    const BvhCharacter q = ToQuaternionJoints(e->model, one);
-    const CharacterMotion back = ToEulerJoints(q.model, q.motion, e->model);
+  const size_t nq = static_cast<size_t>(e->model->nq);
+  for (size_t f = 0; f < e->frame_count(); ++f) {
+    Motion one(e->model, e->fps);
+    one.q.assign(e->q.begin() + static_cast<long>(f * nq),
+                 e->q.begin() + static_cast<long>((f + 1) * nq));
+    const Motion q = ToQuaternionJoints(one);
+    const Motion back = ToEulerJoints(q, e->model);
     for (size_t i = 0; i < nq; ++i)
-      EXPECT_NEAR(back.frames[i], one.frames[i], 1e-12) << "frame " << f << " " << i;
+      EXPECT_NEAR(back.q[i], one.q[i], 1e-12) << "frame " << f << " " << i;
   }
 }
 
@@ -902,14 +906,14 @@ TEST(BvhQuaternionJoints, BackToEulerOfJumpyFramesStillGivesTheSamePoses) {
   // unrelated poses frame after frame: each is the branch nearest the one before, still the pose
   Result<BvhFile> file = ParseBvh(AllOrdersText(50, 13), "orders.bvh");
   ASSERT_TRUE(file.ok());
-  Result<BvhCharacter> e = BvhToCharacter(file.value());
+  Result<Motion> e = BvhToCharacter(file.value());
   ASSERT_TRUE(e.ok());
-  const BvhCharacter q = ToQuaternionJoints(e->model, e->motion);
-  const CharacterMotion back = ToEulerJoints(q.model, q.motion, e->model);
+  const Motion q = ToQuaternionJoints(e.value());
+  const Motion back = ToEulerJoints(q, e->model);
   Kinematics<double> a, b;
-  for (size_t f = 0; f < e->motion.frame_count(e->model); ++f) {
-    ForwardKinematics(e->model, e->motion.frame(e->model, f), a);
-    ForwardKinematics(e->model, back.frames.data() + f * static_cast<size_t>(e->model.nq), b);
+  for (size_t f = 0; f < e->frame_count(); ++f) {
+    ForwardKinematics(*e->model, e->frame(f), a);
+    ForwardKinematics(*e->model, back.q.data() + f * static_cast<size_t>(e->model->nq), b);
     for (size_t k = 0; k < a.body.size(); ++k) {
       EXPECT_LT((a.body[k].p - b.body[k].p).norm(), 1e-12);
       EXPECT_LT((a.body[k].R - b.body[k].R).norm(), 1e-12);
@@ -924,15 +928,14 @@ TEST(BvhQuaternionJoints, ContinuousMotionStaysContinuousPastPi) {
       "\tEnd Site\n\t{\n\t\tOFFSET 0 10 0\n\t}\n}\nMOTION\nFrames: 0\nFrame Time: 0.1\n",
       "spin.bvh");
   ASSERT_TRUE(file.ok());
-  Result<BvhCharacter> e = BvhToCharacter(file.value());
+  Result<Motion> e = BvhToCharacter(file.value());
   ASSERT_TRUE(e.ok());
   for (int f = 0; f < 50; ++f) {
-    e->motion.frames.insert(e->motion.frames.end(), {0.2 * f, 0.3, -0.1 * f});
+    e->q.insert(e->q.end(), {0.2 * f, 0.3, -0.1 * f});
   }
-  const BvhCharacter q = ToQuaternionJoints(e->model, e->motion);
-  const CharacterMotion back = ToEulerJoints(q.model, q.motion, e->model);
-  for (size_t i = 0; i < back.frames.size(); ++i)
-    EXPECT_NEAR(back.frames[i], e->motion.frames[i], 1e-12) << i;
+  const Motion q = ToQuaternionJoints(e.value());
+  const Motion back = ToEulerJoints(q, e->model);
+  for (size_t i = 0; i < back.q.size(); ++i) EXPECT_NEAR(back.q[i], e->q[i], 1e-12) << i;
 }
 
 // ================================== LoadCharacter ==================================

@@ -1,5 +1,5 @@
 // BVH motion files: an exact reader and writer, and conversions between a BVH skeleton and a
-// CharacterModel + CharacterMotion (Euler joints), and between Euler and quaternion joints.
+// Motion whose model has Euler joints, and between Euler and quaternion joints.
 #pragma once
 
 #include <string>
@@ -8,6 +8,7 @@
 
 #include "choreo/sdk/character.h"
 #include "choreo/sdk/export.h"
+#include "choreo/sdk/motion.h"
 #include "choreo/sdk/status.h"
 
 namespace choreo::sdk {
@@ -53,12 +54,6 @@ struct BvhImportOptions {
   double radius_ratio = 0.12;  ///< capsule radius as a fraction of the bone length (≥ 0.02 m)
 };
 
-/// A character built from a BVH file, with its motion (radians, metres).
-struct BvhCharacter {
-  CharacterModel model;
-  CharacterMotion motion;
-};
-
 /// The ROOT (three position and three rotation channels) becomes a free_euler joint; a JOINT with
 /// three rotation channels an euler3 joint in its channel order, with one a revolute joint, with
 /// none a fixed joint. Other channel sets (positions below the root, two rotations) are refused
@@ -69,24 +64,25 @@ struct BvhCharacter {
 /// Each body's mass comes from solid capsules along its bones (to its children and End Sites;
 /// radius max(0.02 m, radius_ratio × length)), or a 0.02 m sphere when it has no bone of any
 /// length; the capsules are also its shapes. Contact points sit at every End Site tip and at the
-/// origin of each body that has an End Site. The model is validated.
-CHOREO_SDK_API Result<BvhCharacter> BvhToCharacter(const BvhFile& file,
-                                                   const BvhImportOptions& options = {});
+/// origin of each body that has an End Site. The model is validated. The result is the file's
+/// motion (radians, metres) on that character.
+CHOREO_SDK_API Result<Motion> BvhToCharacter(const BvhFile& file,
+                                             const BvhImportOptions& options = {});
 /// The inverse: a character with only fixed, revolute (axis exactly x, y or z), euler3 and
 /// free_euler joints (axes exactly x, y or z), and its motion, as a BVH file (degrees, file units =
 /// metres / options.scale, frame time 1 / fps). Every body without children gets an End Site at
 /// its farthest contact point (else the farthest end of its shapes, else its origin). An euler3
 /// joint whose body orientation is not the identity (the Y-up turn for a root) has its rotation
 /// folded into the angles; a fixed, revolute or free_euler one is refused, as are other joints.
-CHOREO_SDK_API Result<BvhFile> CharacterToBvh(const CharacterModel& model,
-                                              const CharacterMotion& motion,
+CHOREO_SDK_API Result<BvhFile> CharacterToBvh(const Motion& motion,
                                               const BvhImportOptions& options = {});
 
 /// Any character's motion as BVH: ball joints, and hinges that are not about +x, +y or +z of an
-/// unrotated frame, become three-channel joints (Z, X, Y) with the same rotation; a free root
-/// becomes the BVH root (turned for a Y-up file). Prismatic joints are refused.
-CHOREO_SDK_API Result<BvhFile> MotionToBvh(const CharacterModel& model,
-                                           const CharacterMotion& motion,
+/// unrotated frame, become three-channel joints with the same rotation, in the order the ball
+/// joint's `axes` name when they are x, y, z in some order (a BVH joint read with
+/// ToQuaternionJoints keeps its channel order) and Z, X, Y otherwise; a free root becomes the BVH
+/// root (turned for a Y-up file). Prismatic joints are refused.
+CHOREO_SDK_API Result<BvhFile> MotionToBvh(const Motion& motion,
                                            const BvhImportOptions& options = {});
 
 /// Replaces every euler3 joint by a ball joint and every free_euler by a free joint, converting
@@ -94,14 +90,14 @@ CHOREO_SDK_API Result<BvhFile> MotionToBvh(const CharacterModel& model,
 /// its orientation); free q = (offset + orientation·t, orientation·R(euler)), the body keeping its
 /// offset and orientation as the neutral pose. Forward kinematics is unchanged; each joint's
 /// quaternions stay on one hemisphere from frame to frame. Limits of converted joints are dropped.
-CHOREO_SDK_API BvhCharacter ToQuaternionJoints(const CharacterModel& model,
-                                               const CharacterMotion& motion);
+/// The joints keep their `axes`, so MotionToBvh writes the channels in the same order. The result
+/// has a model of its own; annotations and source are kept.
+CHOREO_SDK_API Motion ToQuaternionJoints(const Motion& motion);
 /// The inverse of ToQuaternionJoints: `euler_model` says which joints were Euler and in which
 /// order; the first frame's angles are the principal solution (QuaternionToEulerPrincipal), each
 /// later frame's the solution nearest the previous frame's, so continuous motions stay continuous.
-CHOREO_SDK_API CharacterMotion ToEulerJoints(const CharacterModel& quaternion_model,
-                                             const CharacterMotion& motion,
-                                             const CharacterModel& euler_model);
+CHOREO_SDK_API Motion ToEulerJoints(const Motion& motion,
+                                    std::shared_ptr<const CharacterModel> euler_model);
 
 /// Euler angles (axes applied intrinsically in order) ↔ quaternion (w, x, y, z).
 CHOREO_SDK_API Eigen::Quaterniond EulerToQuaternion(const std::array<Eigen::Vector3d, 3>& axes,

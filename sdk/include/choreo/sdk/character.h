@@ -129,18 +129,6 @@ struct CHOREO_SDK_API CharacterModel {
   std::vector<bool> UnactuatedVelocities() const;
 };
 
-/// A sampled motion of one character: nq coordinates per frame at `fps`.
-struct CHOREO_SDK_API CharacterMotion {
-  double fps = 30.0;
-  std::vector<double> frames;  ///< frame_count × nq, row-major
-  size_t frame_count(const CharacterModel& model) const {
-    return model.nq == 0 ? 0 : frames.size() / static_cast<size_t>(model.nq);
-  }
-  const double* frame(const CharacterModel& model, size_t i) const {
-    return frames.data() + i * static_cast<size_t>(model.nq);
-  }
-};
-
 /// The reference rigs and the human built in to the SDK: "human" (de Leva 1996 male, 75 kg,
 /// 1.75 m, 46 velocities with a free root), "rig_hinge", "rig_arm2", "rig_torso_arm" (digest 002 §8).
 CHOREO_SDK_API std::vector<std::string> BuiltinCharacterNames();
