@@ -1,4 +1,4 @@
-// Subcommands: run, check, view, plugins, conformance, --version.
+// Subcommands: run, check, view, plugins, conformance, --version (filter: filter_command.cc).
 #include "commands.h"
 
 #include <unistd.h>
@@ -46,6 +46,10 @@ const char* kUsage = R"(usage: choreo COMMAND [ARGS]
   check SCENE.py                 validate a scene (create its objects) without stepping
   view SCENE.py [--size WxH] [--screenshot F.png] [--frames N]
                                  interactive viewer (the render_gl plugin)
+  filter IN.bvh --with TYPE_ID [--param k=v]... -o OUT.bvh [--scale S] [--quiet]
+                                 run a motion filter on a BVH file (S: metres per file
+                                 unit, for reading and writing); Ctrl-C keeps the best
+                                 result so far
   plugins [--describe ID] [--json] [--verbose]
                                  list factories and their parameter schemas
   conformance PLUGIN.so [--filter S]

@@ -14,6 +14,8 @@ int PluginsCommand(const Args& args);
 int ConformanceCommand(const Args& args);
 int VersionCommand();
 int ViewCommand(const Args& args);
+/// `choreo filter IN.bvh --with TYPE_ID [--param k=v]... -o OUT.bvh [--scale S] [--quiet]`.
+int FilterCommand(const Args& args);
 
 /// Prints the usage text to stderr and returns the usage-error exit code (2).
 int Usage(const std::string& problem = "");

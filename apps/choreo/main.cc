@@ -25,6 +25,7 @@ int Dispatch(int argc, char** argv) {
   if (command == "check") return RunCommand(args, true);
   if (command == "view") return ViewCommand(args);
   if (command == "plugins") return PluginsCommand(args);
+  if (command == "filter") return FilterCommand(args);
   if (command == "conformance") return ConformanceCommand(args);
   if (command == "new-plugin") return NewPluginCommand(args);
   return Usage("unknown command '" + command + "'");

@@ -13,6 +13,7 @@
 #include "choreo/core/scene_runtime.h"
 #include "choreo/core/schema_json.h"
 #include "choreo/core/world.h"
+#include "bind_motion.h"
 #include "choreo/sdk/bvh.h"
 #include "choreo/sdk/version.h"
 
@@ -49,6 +50,7 @@ choreo::sdk::Value ToValue(const py::handle& h, const std::string& key) {
   if (py::isinstance<py::int_>(h)) return Value{h.cast<int64_t>()};
   if (py::isinstance<py::float_>(h)) return Value{h.cast<double>()};
   if (py::isinstance<py::str>(h)) return Value{h.cast<std::string>()};
+  if (auto motion = choreo::python::MotionValue(h)) return *motion;
   if (py::hasattr(h, "_choreo_ref")) {
     auto ref = h.attr("_choreo_ref").cast<std::tuple<uint32_t, uint32_t, std::string>>();
     return Value{choreo::sdk::ObjectRef{std::get<0>(ref), std::get<1>(ref), std::get<2>(ref)}};
@@ -158,6 +160,10 @@ py::object FromValue(const choreo::sdk::Value& v) {
       }
       return out;
     }
+    py::object operator()(const choreo::sdk::MotionPtr& motion) const {
+      if (!motion) return py::none();
+      return py::cast(std::make_shared<choreo::sdk::Motion>(*motion));
+    }
     py::object operator()(const choreo::sdk::Tagged& t) const {
       py::dict d;
       d[py::str(t.tag)] = t.body.empty() ? py::object(py::none()) : std::visit(*this, t.body[0]);
@@ -208,6 +214,7 @@ class PyWorld {
 PYBIND11_MODULE(_choreo, m) {
   m.doc() = "Choreo's kernel bindings; use the `choreo` package.";
   py::register_exception<SceneError>(m, "SceneError");
+  choreo::python::BindMotion(m);
 
   py::class_<PyWorld>(m, "_World")
       .def(py::init<double, std::vector<double>, int, uint64_t, bool, std::string, int>())
@@ -380,6 +387,9 @@ PYBIND11_MODULE(_choreo, m) {
       }
       out[py::str(name)] = obj;
     }
+    py::dict models;
+    for (const auto& [name, source] : rec.models) models[py::str(name)] = source;
+    out["_models"] = models;
     return out;
   });
 
@@ -395,6 +405,40 @@ PYBIND11_MODULE(_choreo, m) {
     const choreo::sdk::Status ok = choreo::sdk::WriteBvh(file, path);
     if (!ok.ok()) throw SceneError(ok.message());
     return py::make_tuple(file.joints.size(), file.channel_count(), file.frame_count());
+  });
+
+  // Runs a filter: progress(dict) is called on every progress report; a KeyboardInterrupt
+  // (SIGINT) during the run asks the filter to stop and keep its best result.
+  m.def("run_filter", [](const std::string& type_id, const choreo::sdk::Motion& motion,
+                         py::dict params, py::object progress) {
+    auto on_progress = [&](const choreo::core::FilterProgress& p) {
+      if (progress.is_none()) return;
+      py::dict d;
+      d["fraction"] = p.fraction;
+      d["iteration"] = p.iteration;
+      d["residual"] = p.residual;
+      d["elapsed"] = p.elapsed;
+      d["remaining"] = p.remaining;
+      progress(d);
+    };
+    bool interrupted = false;
+    auto cancelled = [&]() {
+      // Python raises KeyboardInterrupt from the signal check; it becomes a cancellation here
+      if (PyErr_CheckSignals() != 0) {
+        if (PyErr_ExceptionMatches(PyExc_KeyboardInterrupt)) {
+          PyErr_Clear();
+          interrupted = true;
+          return true;
+        }
+        throw py::error_already_set();
+      }
+      return false;
+    };
+    choreo::core::HostFilterContext context(on_progress, cancelled);
+    choreo::sdk::Motion out = Take(choreo::core::RunFilter(type_id, motion, ToValues(params), context));
+    py::dict report = choreo::python::ReportDict(context.report);
+    report["interrupted"] = interrupted;
+    return py::make_tuple(std::make_shared<choreo::sdk::Motion>(std::move(out)), report);
   });
 
   m.def("plugins", [] {

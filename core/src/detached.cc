@@ -2,6 +2,7 @@
 #include "choreo/core/detached.h"
 
 #include "choreo/core/log.h"
+#include "choreo/core/schema_json.h"
 #include "choreo/core/param_validation.h"
 #include "choreo/sdk/bvh.h"
 #include "choreo/sdk/motion_filter.h"
@@ -69,6 +70,65 @@ sdk::Result<std::unique_ptr<DetachedObject>> DetachedObject::Create(
 
 DetachedObject::~DetachedObject() {
   if (object_) factory_->factory->destroy(object_);
+}
+
+HostFilterContext::HostFilterContext(std::function<void(const FilterProgress&)> on_progress,
+                                     std::function<bool()> cancelled)
+    : on_progress_(std::move(on_progress)),
+      cancelled_(std::move(cancelled)),
+      start_(std::chrono::steady_clock::now()) {}
+
+void HostFilterContext::Progress(double fraction, int iteration, double residual) {
+  if (!on_progress_) return;
+  FilterProgress p;
+  p.fraction = fraction;
+  p.iteration = iteration;
+  p.residual = residual;
+  p.elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  if (fraction > 0.0 && fraction <= 1.0) p.remaining = p.elapsed * (1.0 - fraction) / fraction;
+  on_progress_(p);
+}
+
+bool HostFilterContext::Cancelled() const {
+  if (!cancel_seen_ && cancelled_ && cancelled_()) cancel_seen_ = true;
+  return cancel_seen_;
+}
+
+sdk::Result<sdk::Motion> RunFilter(const std::string& type_id, const sdk::Motion& input,
+                                   const std::map<std::string, sdk::Value>& params,
+                                   HostFilterContext& context) {
+  PluginRegistry& registry = PluginRegistry::Global();
+  auto factory = registry.Find(type_id);
+  if (!factory.ok()) return factory.status();
+  if (factory.value()->factory->kind != CHOREO_KIND_MOTION_FILTER) {
+    std::string filters;
+    for (const FactoryInfo* f : registry.Factories()) {
+      if (f->factory->kind == CHOREO_KIND_MOTION_FILTER) filters += (filters.empty() ? "" : ", ") + f->id;
+    }
+    const std::string kind = KindName(factory.value()->factory->kind);
+    const char* article = kind.find_first_of("aeiou") == 0 ? "an " : "a ";
+    return sdk::Status::Error("'" + type_id + "' is " + article + kind +
+                              ", not a motion filter; the motion filters are: " +
+                              (filters.empty() ? "(none loaded)" : filters));
+  }
+  if (sdk::Status s = input.Check(); !s.ok()) return sdk::Status::Error(type_id + ": " + s.message());
+  auto made = DetachedObject::Create(*factory.value(), params, type_id);
+  if (!made.ok()) return made.status();
+  sdk::MotionFilter* filter = made.value()->as<sdk::MotionFilter>();
+  sdk::Result<sdk::Motion> out = sdk::Status::Error("");
+  try {
+    out = filter->Apply(input, context);
+  } catch (const std::exception& e) {
+    return sdk::Status::Error(type_id + ": the filter threw an exception: " + e.what());
+  } catch (...) {
+    return sdk::Status::Error(type_id + ": the filter threw an exception that is not a std::exception");
+  }
+  if (!out.ok()) return sdk::Status::Error(type_id + ": " + out.status().message());
+  if (sdk::Status s = out.value().Check(); !s.ok()) {
+    return sdk::Status::Error(type_id + " returned a malformed motion: " + s.message());
+  }
+  if (context.cancel_seen()) context.report.best_so_far = true;
+  return out;
 }
 
 template <>

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "choreo/core/plugin_registry.h"
+#include "choreo/sdk/motion.h"
 
 namespace choreo::core {
 
@@ -112,6 +113,8 @@ std::string TypeNameOf(const sdk::Value& v) {
       return "list of rows";
     case 13:
       return "tagged value";
+    case 14:
+      return "motion";
   }
   return "value";
 }
@@ -287,7 +290,7 @@ sdk::Result<sdk::Value> DefaultAt(const ChoreoParamSpec& spec, const std::string
     raw = parsed.value();
     // strings keep their text as written, whatever it looks like
     if (spec.type == CHOREO_PARAM_STRING || spec.type == CHOREO_PARAM_PATH ||
-        spec.type == CHOREO_PARAM_ENUM) {
+        spec.type == CHOREO_PARAM_ENUM || spec.type == CHOREO_PARAM_MOTION) {
       raw = std::string(spec.default_text ? spec.default_text : "");
     }
   }
@@ -479,6 +482,29 @@ sdk::Result<sdk::Value> ValidateAt(const ChoreoParamSpec& spec, const sdk::Value
         }
       }
       return sdk::Value{std::move(grid)};
+    }
+    case CHOREO_PARAM_MOTION: {
+      if (auto* m = std::get_if<sdk::MotionPtr>(&raw)) {
+        if (*m) {
+          if (sdk::Status s = (*m)->Check(); !s.ok()) {
+            return sdk::Status::Error(label + ": " + s.message());
+          }
+        }
+        return raw;
+      }
+      auto* path = std::get_if<std::string>(&raw);
+      if (!path && !std::holds_alternative<std::monostate>(raw)) {
+        return WrongType(label, raw, "a choreo.Motion or the path of a BVH file");
+      }
+      if (!path || path->empty()) return sdk::Value{sdk::MotionPtr{}};
+      // a path is read with the defaults (centimetres, Y up); a file in other units goes
+      // through choreo.read_bvh(path, scale=...) and is handed over as a Motion
+      auto motion = sdk::ReadMotion(*path);
+      if (!motion.ok()) {
+        return sdk::Status::Error(label + " = '" + *path + "': " + motion.status().message());
+      }
+      return sdk::Value{
+          sdk::MotionPtr(std::make_shared<const sdk::Motion>(std::move(motion).value()))};
     }
     case CHOREO_PARAM_TAGGED: {
       std::vector<std::string> tags;

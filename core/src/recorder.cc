@@ -33,7 +33,8 @@ RecordingWriter::~RecordingWriter() {
 }
 
 sdk::Result<std::unique_ptr<RecordingWriter>> RecordingWriter::Open(
-    const std::string& path, double dt, int64_t every, std::vector<RecordedField> fields) {
+    const std::string& path, double dt, int64_t every, std::vector<RecordedField> fields,
+    const std::vector<std::pair<std::string, std::string>>& models) {
   int fd = open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) {
     return sdk::Status::Error("cannot write recording '" + path + "': " + std::strerror(errno));
@@ -52,6 +53,8 @@ sdk::Result<std::unique_ptr<RecordingWriter>> RecordingWriter::Open(
     header << "\n";
     w->total_ += f.Size();
   }
+  // the rest of the line is the source, so paths may hold spaces
+  for (const auto& [object, source] : models) header << "model " << object << " " << source << "\n";
   header << "end\n";
   const std::string text = header.str();
   if (write(fd, text.data(), text.size()) != static_cast<ssize_t>(text.size())) {
@@ -119,6 +122,11 @@ sdk::Result<Recording> LoadRecording(const std::string& path) {
       for (auto& d : f.shape) s >> d;
       if (!s) return bad("header line " + std::to_string(line_no) + " is malformed: " + line);
       fields.push_back(std::move(f));
+    } else if (word == "model") {
+      std::string object, source;
+      s >> object;
+      std::getline(s >> std::ws, source);
+      rec.models.emplace_back(object, source);
     } else {
       return bad("header line " + std::to_string(line_no) + " is unknown: " + line);
     }

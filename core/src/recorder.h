@@ -31,9 +31,11 @@ class RecordingWriter {
  public:
   ~RecordingWriter();
   /// Creates (truncates) `path` and writes the header; the error names the path and errno text.
-  static sdk::Result<std::unique_ptr<RecordingWriter>> Open(const std::string& path, double dt,
-                                                            int64_t every,
-                                                            std::vector<RecordedField> fields);
+  /// `models`: each character object's model (object name, a built-in name or a file path), so a
+  /// recording can be turned back into a motion of that character.
+  static sdk::Result<std::unique_ptr<RecordingWriter>> Open(
+      const std::string& path, double dt, int64_t every, std::vector<RecordedField> fields,
+      const std::vector<std::pair<std::string, std::string>>& models = {});
   /// Appends one frame; `values` holds every field's sample, concatenated in field order.
   sdk::Status Append(double time, const std::vector<double>& values);
   const std::vector<RecordedField>& fields() const { return fields_; }

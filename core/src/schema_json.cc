@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "choreo/core/param_validation.h"
+#include "choreo/sdk/motion.h"
 
 namespace choreo::core {
 
@@ -84,6 +85,10 @@ std::string ValueJson(const sdk::Value& value) {
     }
     std::string operator()(const sdk::ObjectRef& r) const {
       return r.name.empty() ? "null" : JsonString(r.name);
+    }
+    // a motion by its file: its frames are no schema text
+    std::string operator()(const sdk::MotionPtr& m) const {
+      return !m ? "null" : JsonString(m->source);
     }
     std::string operator()(const sdk::Record& r) const {
       std::string s = "{";

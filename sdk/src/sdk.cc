@@ -89,6 +89,7 @@ const char* ParamTypeName(ChoreoParamType type) {
     case CHOREO_PARAM_RECORD_LIST: return "record_list";
     case CHOREO_PARAM_GRID: return "grid";
     case CHOREO_PARAM_TAGGED: return "tagged";
+    case CHOREO_PARAM_MOTION: return "motion";
   }
   return "unknown";
 }
@@ -143,6 +144,12 @@ std::string FormatValue(const Value& value) {
       }
       return s + "]";
     }
+    // a motion by where it came from, since its frames are no scene text
+    std::string operator()(const MotionPtr& m) const {
+      if (!m) return "''";
+      return m->source.empty() ? "<motion of " + std::to_string(m->frame_count()) + " frames>"
+                               : "'" + m->source + "'";
+    }
     std::string operator()(const Tagged& t) const {
       return "{'" + t.tag + "': " + (t.body.empty() ? "None" : std::visit(*this, t.body[0])) + "}";
     }
@@ -193,6 +200,9 @@ const Grid& Params::GridValue(std::string_view name) const {
 }
 const Tagged& Params::TaggedValue(std::string_view name) const {
   return GetAs<Tagged>(*this, name, "tagged");
+}
+const MotionPtr& Params::MotionValue(std::string_view name) const {
+  return GetAs<MotionPtr>(*this, name, "motion");
 }
 
 const Value& Record::Get(std::string_view name) const {

@@ -20,10 +20,12 @@ import sys as _sys
 from . import _choreo
 from ._choreo import SceneError
 from .character import Character, CharacterError
+from .motion import Model, Motion, MotionError, filter, from_recording, read_bvh  # noqa: A004
 
 __all__ = ["World", "Handle", "ObjectProxy", "SceneError", "Character", "CharacterError", "load", "export_bvh",
-           "plugins",
+           "plugins", "Motion", "Model", "MotionError", "read_bvh", "filter", "from_recording",
            "ABI_VERSION"]
+Motion.from_recording = staticmethod(from_recording)
 __version__ = _choreo.__version__
 ABI_VERSION = _choreo.ABI_VERSION
 
@@ -306,7 +308,8 @@ class World:
 
 
 def load(path):
-    """Reads a recording: {"time": array[T], name: {field: array[T, ...]}}."""
+    """Reads a recording: {"time": array[T], name: {field: array[T, ...]}, "_models": {character
+    name: its model (a built-in name or a file)}} (see choreo.Motion.from_recording)."""
     return _choreo.load(_os.fspath(path))
 
 

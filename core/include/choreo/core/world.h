@@ -67,6 +67,8 @@ struct Recording {
   std::vector<double> time;
   /// object name → field name → samples, in recording order.
   std::vector<std::pair<std::string, std::vector<std::pair<std::string, Field>>>> objects;
+  /// Character objects → the model their simulator loaded: a built-in name or a file path.
+  std::vector<std::pair<std::string, std::string>> models;
   /// True when the file ended inside a frame (a crash mid-write): the partial frame is dropped.
   bool truncated = false;
 };

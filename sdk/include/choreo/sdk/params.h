@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <map>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <variant>
@@ -37,6 +38,7 @@ enum class ParamType : int {
   kRecordList = CHOREO_PARAM_RECORD_LIST,
   kGrid = CHOREO_PARAM_GRID,
   kTagged = CHOREO_PARAM_TAGGED,
+  kMotion = CHOREO_PARAM_MOTION,
 };
 
 /// The lowercase name of a parameter type ("real", "vec3", ...).
@@ -68,19 +70,24 @@ struct Grid {
 
 struct Record;
 struct Tagged;
+struct Motion;
+/// A motion handed to an object (MOTION): shared and read-only, so a scene may keep editing its
+/// own copy. Null when the parameter was left empty.
+using MotionPtr = std::shared_ptr<const Motion>;
 /// A list of records (RECORD_LIST).
 using RecordList = std::vector<Record>;
 
 /// A parameter value. After validation the alternative matches the spec's type: REAL → double,
 /// INT → int64_t, BOOL → bool, STRING/ENUM/PATH → std::string, VEC2 → glm::dvec2, VEC3 →
 /// glm::dvec3, REAL_LIST → std::vector<double>, VEC3_LIST → std::vector<glm::dvec3>, OBJECT →
-/// ObjectRef, RECORD → Record, RECORD_LIST → RecordList, GRID → Grid, TAGGED → Tagged. Before
+/// ObjectRef, RECORD → Record, RECORD_LIST → RecordList, GRID → Grid, TAGGED → Tagged, MOTION →
+/// MotionPtr (a BVH path is read by the kernel, with scale 0.01 and Y up). Before
 /// validation (from a scene), lists arrive as std::vector<double> or std::vector<glm::dvec3>,
 /// numbers as int64_t or double, a dict as a Record, a list of dicts as a RecordList and a list of
 /// equally long number lists (other than 3 long) as a Grid.
 using Value = std::variant<std::monostate, bool, int64_t, double, std::string, glm::dvec2,
                            glm::dvec3, std::vector<double>, std::vector<glm::dvec3>, ObjectRef,
-                           Record, RecordList, Grid, Tagged>;
+                           Record, RecordList, Grid, Tagged, MotionPtr>;
 
 /// A record: named values. After validation every field of the schema is present (defaults filled
 /// in) and typed; before it, the keys a scene gave.
@@ -136,6 +143,8 @@ class CHOREO_SDK_API Params {
   const RecordList& Records(std::string_view name) const;
   const Grid& GridValue(std::string_view name) const;
   const Tagged& TaggedValue(std::string_view name) const;
+  /// MOTION values (null when the parameter was left empty).
+  const MotionPtr& MotionValue(std::string_view name) const;
 
   /// All values, ordered by name.
   const std::map<std::string, Value, std::less<>>& values() const { return values_; }

@@ -86,8 +86,8 @@ typedef enum ChoreoParamType {
   CHOREO_PARAM_RECORD = 11,      /* one record: named, typed fields (`children`) */
   CHOREO_PARAM_RECORD_LIST = 12, /* a list of records (keyframes, poses, control points) */
   CHOREO_PARAM_GRID = 13,        /* a 2-D array of reals, row-major; shape in `rows` and `cols` */
-  CHOREO_PARAM_TAGGED = 14       /* one of several named shapes (`children`: one per tag) */
-  /* 15 is kept for MOTION (a choreo.Motion or a BVH path) once the SDK's Motion type exists. */
+  CHOREO_PARAM_TAGGED = 14,      /* one of several named shapes (`children`: one per tag) */
+  CHOREO_PARAM_MOTION = 15       /* an sdk::Motion: a choreo.Motion, or the path of a BVH file */
 } ChoreoParamType;
 
 /** The parameter may change while the world runs (applied between steps). */

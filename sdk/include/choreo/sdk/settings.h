@@ -159,6 +159,15 @@ SettingsField<S> PathField(const char* name, std::string S::*member, const char*
       detail::Spec(name, CHOREO_PARAM_PATH, "", {0, 0}, 0, nullptr, "", doc, flags), member);
 }
 
+/// A MOTION parameter stored in a MotionPtr member: a choreo.Motion from Python, or the path of
+/// a BVH file. Left empty it is null (pass CHOREO_PARAM_REQUIRED when a motion must be given).
+template <class S>
+SettingsField<S> MotionField(const char* name, MotionPtr S::*member, const char* doc,
+                             uint32_t flags = 0) {
+  return detail::MakeField(
+      detail::Spec(name, CHOREO_PARAM_MOTION, "", {0, 0}, 0, nullptr, "", doc, flags), member);
+}
+
 /// An ENUM parameter, one of `choices` ("a|b|c"), stored in a std::string member.
 template <class S>
 SettingsField<S> EnumField(const char* name, std::string S::*member, const char* choices,
@@ -317,6 +326,8 @@ class Schema {
     } else if (auto* s = std::get_if<std::string>(&def)) {
       // strings are kept as written (the kernel does not parse a string default)
       spec.default_text = texts_.emplace_back(*s).c_str();
+    } else if (spec.type == CHOREO_PARAM_MOTION) {
+      spec.default_text = "";  // a motion cannot be written as a default: empty = none
     } else if (auto* r = std::get_if<ObjectRef>(&def)) {
       spec.default_text = texts_.emplace_back(r->name.empty() ? "" : "@" + r->name).c_str();
     } else {
