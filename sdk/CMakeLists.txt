@@ -4,7 +4,7 @@ set(CHOREO_SDK_HEADERS
   include/choreo/sdk/character_interface.h include/choreo/sdk/controller.h include/choreo/sdk/draw_list.h
   include/choreo/sdk/dynamics.h include/choreo/sdk/dynamics_impl.h
   include/choreo/sdk/environment.h include/choreo/sdk/export.h include/choreo/sdk/geometry.h
-  include/choreo/sdk/host.h include/choreo/sdk/integrator.h include/choreo/sdk/kinematics.h include/choreo/sdk/manifold.h
+  include/choreo/sdk/host.h include/choreo/sdk/ik.h include/choreo/sdk/integrator.h include/choreo/sdk/kinematics.h include/choreo/sdk/manifold.h
   include/choreo/sdk/motion.h
   include/choreo/sdk/motion_filter.h include/choreo/sdk/object.h include/choreo/sdk/params.h
   include/choreo/sdk/settings.h
@@ -21,6 +21,7 @@ add_library(choreo_sdk SHARED src/sdk.cc
   src/character.cc            # CharacterModel validation and layout
   src/character_interface.cc  # the probes and actions every character simulator shares
   src/dynamics.cc             # double instantiations of dynamics.h
+  src/ik.cc                   # damped least-squares and two-bone inverse kinematics
   src/kinematics.cc           # double instantiations of kinematics.h
   ${CHOREO_SDK_HEADERS})
 add_library(choreo::sdk ALIAS choreo_sdk)

@@ -45,6 +45,7 @@ add_executable(choreo_unit_tests
   sdk/bvh_export_test.cc
   sdk/bvh_test.cc
   sdk/dynamics_test.cc
+  sdk/ik_test.cc
   sdk/kinematics_test.cc
   sdk/manifold_test.cc
   sdk/params_test.cc
