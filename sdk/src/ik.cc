@@ -706,20 +706,27 @@ TwoBoneReport SolveTwoBone(const CharacterModel& model, const TwoBoneChain& chai
   } else if (std::fabs((C - A).norm() - d) > 1e-12 * (1.0 + d)) {
     rep.reachable = false;  // the lower joint does not change the reach at all
   }
+  const Eigen::Matrix3d turn = Eigen::AngleAxisd(delta, n).toRotationMatrix();
+  bool rewalk = false;
   if (lower.joint.type == JointType::kRevolute) {
     ql[0] += delta;
   } else {
-    const Eigen::Matrix3d turn = Eigen::AngleAxisd(delta, n).toRotationMatrix();
     const Eigen::Matrix3d local = lp.lower_R0.transpose() * turn * lp.lower.R;
     if (SetJointRotation(lower, local, ql)) {
       rep.limited = true;
       rep.reachable = false;
+      rewalk = true;  // the clamped angles no longer make the turn
     }
+  }
+  // the end after the lower joint turned about n through B (walked again only after a clamp)
+  Eigen::Vector3d C1 = B + turn * (C - B);
+  if (rewalk) {
+    WalkLimb(model, chain, q, lp);
+    C1 = lp.end.p + lp.end.R * chain.end_point;
   }
 
   // ---- the upper joint: turn the limb onto the target, then swing the knee into the pole plane
-  WalkLimb(model, chain, q, lp);
-  const Eigen::Vector3d B1 = lp.lower.p, C1 = lp.end.p + lp.end.R * chain.end_point;
+  const Eigen::Vector3d B1 = B;
   const Eigen::Vector3d to_target = target - A, to_end = C1 - A;
   Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
   if (to_target.norm() > 1e-12 && to_end.norm() > 1e-12) {
@@ -737,10 +744,11 @@ TwoBoneReport SolveTwoBone(const CharacterModel& model, const TwoBoneChain& chai
   if (SetJointRotation(upper, local, q + model.q_index[static_cast<size_t>(chain.upper)])) {
     rep.limited = true;
     rep.reachable = false;
+    WalkLimb(model, chain, q, lp);
+    rep.residual = (lp.end.p + lp.end.R * chain.end_point - target).norm();
+  } else {
+    rep.residual = (A + R * (C1 - A) - target).norm();
   }
-
-  WalkLimb(model, chain, q, lp);
-  rep.residual = (lp.end.p + lp.end.R * chain.end_point - target).norm();
   return rep;
 }
 

@@ -41,3 +41,7 @@ if(TARGET choreo_articulated AND CHOREO_WITH_MUJOCO)
   add_dependencies(choreo_bench_character choreo_articulated choreo_mujoco choreo_integrators
     choreo_environments)
 endif()
+
+# inverse kinematics on the human: two-bone and damped least squares per frame
+add_executable(choreo_bench_ik ik_bench.cc)
+target_link_libraries(choreo_bench_ik PRIVATE choreo::sdk benchmark::benchmark choreo_flags)
