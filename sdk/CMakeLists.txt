@@ -1,6 +1,6 @@
 # libchoreo_sdk.so: the only library a plugin links (STYLE.md §1).
 set(CHOREO_SDK_HEADERS
-  include/choreo/sdk/assert.h include/choreo/sdk/bvh.h include/choreo/sdk/character.h
+  include/choreo/sdk/anthropometry.h include/choreo/sdk/assert.h include/choreo/sdk/bvh.h include/choreo/sdk/character.h
   include/choreo/sdk/character_interface.h include/choreo/sdk/controller.h include/choreo/sdk/draw_list.h
   include/choreo/sdk/dynamics.h include/choreo/sdk/dynamics_impl.h
   include/choreo/sdk/environment.h include/choreo/sdk/export.h include/choreo/sdk/geometry.h
@@ -15,6 +15,7 @@ set(CHOREO_SDK_HEADERS
 set(CHOREO_SDK_HEADERS ${CHOREO_SDK_HEADERS} PARENT_SCOPE)
 
 add_library(choreo_sdk SHARED src/sdk.cc
+  src/anthropometry.cc        # de Leva (1996) segment masses and inertias for skeletons
   src/builtin_characters.cc   # the human and the reference rigs
   src/bvh.cc                  # BVH read/write, Euler <-> quaternion joints, LoadCharacter
   src/bvh_export.cc           # MotionToBvh: any character's motion as BVH

@@ -40,6 +40,7 @@ add_executable(choreo_unit_tests
   core/param_validation_test.cc
   core/mjcf_import_test.cc
   sdk/abi_layout_test.cc
+  sdk/anthropometry_test.cc
   sdk/builtin_characters_test.cc
   sdk/character_test.cc
   sdk/bvh_export_test.cc
