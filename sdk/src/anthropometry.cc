@@ -1,14 +1,13 @@
 // de Leva (1996) bodies for skeletons (see anthropometry.h).
 #include "choreo/sdk/anthropometry.h"
 
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <map>
 #include <set>
 #include <sstream>
-
-#include <Eigen/Eigenvalues>
-#include <Eigen/Geometry>
 
 #include "choreo/sdk/kinematics.h"
 
@@ -79,7 +78,8 @@ const Row& FindRow(DeLevaSex sex, const std::string& segment) {
 // the built-in mappings: segment → bodies, the carrier first
 using Mapping = std::vector<std::pair<std::string, std::vector<std::string>>>;
 
-Mapping Sided(const Mapping& central, const std::vector<std::pair<std::string, std::vector<std::string>>>& left,
+Mapping Sided(const Mapping& central,
+              const std::vector<std::pair<std::string, std::vector<std::string>>>& left,
               const std::string& l, const std::string& r) {
   // `left` names use `l` where the right side uses `r` (a prefix such as "Left" / "Right")
   Mapping out = central;
@@ -234,8 +234,8 @@ Result<DeLevaReport> ApplyDeLevaBodies(CharacterModel& model, const DeLevaOption
     if (std::find(valid.begin(), valid.end(), segment) == valid.end()) {
       std::string list;
       for (const std::string& v : valid) list += (list.empty() ? "" : ", ") + v;
-      problems.push_back("segment '" + segment + "' is not a de Leva segment; the segments are: " +
-                         list);
+      problems.push_back("segment '" + segment +
+                         "' is not a de Leva segment; the segments are: " + list);
       continue;
     }
     if (!named_segments.insert(segment).second) {
@@ -252,10 +252,10 @@ Result<DeLevaReport> ApplyDeLevaBodies(CharacterModel& model, const DeLevaOption
         continue;
       }
       if (segment_of[static_cast<size_t>(i)] >= 0) {
-        problems.push_back("body '" + b + "' is in two segments: '" +
-                           report.segments[static_cast<size_t>(segment_of[static_cast<size_t>(i)])]
-                               .name +
-                           "' and '" + segment + "'");
+        problems.push_back(
+            "body '" + b + "' is in two segments: '" +
+            report.segments[static_cast<size_t>(segment_of[static_cast<size_t>(i)])].name +
+            "' and '" + segment + "'");
         continue;
       }
       segment_of[static_cast<size_t>(i)] = static_cast<int>(report.segments.size());
@@ -356,7 +356,8 @@ Result<DeLevaReport> ApplyDeLevaBodies(CharacterModel& model, const DeLevaOption
   const Row* rows = options.sex == DeLevaSex::kMale ? kMale : kFemale;
   const double trunk_mm = rows[2].length + rows[3].length + rows[4].length;  // CERV row: = trunk
   const Eigen::Vector3d omph = midh + (rows[4].length / trunk_mm) * (cerv - midh);
-  const Eigen::Vector3d xyph = midh + ((rows[4].length + rows[3].length) / trunk_mm) * (cerv - midh);
+  const Eigen::Vector3d xyph =
+      midh + ((rows[4].length + rows[3].length) / trunk_mm) * (cerv - midh);
 
   // the percentages of the segments in use add up to 100 % (99.99 % for the female half, which
   // is spread in proportion so that the total mass is exact)
@@ -463,7 +464,8 @@ Result<DeLevaReport> ApplyDeLevaBodies(CharacterModel& model, const DeLevaOption
         Eigen::Vector3d tip = origin(b);
         for (size_t child = 0; child < nb; ++child) {
           const Eigen::Vector3d p = origin(static_cast<int>(child));
-          if (model.bodies[child].parent == b && (p - origin(b)).norm() > (tip - origin(b)).norm()) {
+          if (model.bodies[child].parent == b &&
+              (p - origin(b)).norm() > (tip - origin(b)).norm()) {
             tip = p;
           }
         }
@@ -475,8 +477,9 @@ Result<DeLevaReport> ApplyDeLevaBodies(CharacterModel& model, const DeLevaOption
         const double radius = std::max(0.5 * (tip - origin(b)).norm(), 0.02);
         const Eigen::Vector3d cf = scaled_copies ? c : Eigen::Vector3d(0.5 * (origin(b) + tip));
         const Eigen::Matrix3d If =
-            scaled_copies ? Eigen::Matrix3d(mf / m * I)
-                          : Eigen::Matrix3d(0.4 * mf * radius * radius * Eigen::Matrix3d::Identity());
+            scaled_copies
+                ? Eigen::Matrix3d(mf / m * I)
+                : Eigen::Matrix3d(0.4 * mf * radius * radius * Eigen::Matrix3d::Identity());
         applied[static_cast<size_t>(b)] = {mf, cf, If};
         m_carrier -= mf;
         first_moment -= mf * cf;

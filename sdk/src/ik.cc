@@ -326,8 +326,8 @@ bool SetJointRotation(const Body& body, const Eigen::Matrix3d& local, double* qb
   bool limited = false;
   for (int k = 0; k < 3; ++k) {
     if (!j.lower.empty()) {
-      const double c = std::clamp(angles[k], j.lower[static_cast<size_t>(k)],
-                                  j.upper[static_cast<size_t>(k)]);
+      const double c =
+          std::clamp(angles[k], j.lower[static_cast<size_t>(k)], j.upper[static_cast<size_t>(k)]);
       limited = limited || c != angles[k];
       angles[k] = c;
     }
@@ -376,8 +376,8 @@ Result<std::vector<IkTarget>> ResolveIkTargets(const CharacterModel& model,
     out.push_back(t);
   }
   if (!problems.empty()) {
-    std::string msg = "inverse kinematics on character '" + model.name + "': " +
-                      std::to_string(problems.size()) + " bad target" +
+    std::string msg = "inverse kinematics on character '" + model.name +
+                      "': " + std::to_string(problems.size()) + " bad target" +
                       (problems.size() == 1 ? "" : "s") + ":";
     for (const std::string& p : problems) msg += "\n  " + p;
     return Status::Error(msg);
@@ -502,7 +502,8 @@ const IkReport& SolveIk(const CharacterModel& model, const std::vector<IkTarget>
       for (int j = 0; j < p.cols; ++j) {
         const size_t jj = static_cast<size_t>(j);
         const int qi = ws.column_q[jj];
-        if (qi >= 0 && (ws.q_start[qi] <= ws.column_lower[jj] || ws.q_start[qi] >= ws.column_upper[jj])) {
+        if (qi >= 0 &&
+            (ws.q_start[qi] <= ws.column_lower[jj] || ws.q_start[qi] >= ws.column_upper[jj])) {
           start_on_limit = true;
         }
       }
@@ -553,8 +554,9 @@ Result<IkSolution> InverseKinematics(const CharacterModel& model, const Eigen::V
                                      const IkOptions& options) {
   const std::string who = "inverse kinematics on character '" + model.name + "'";
   if (q0.size() != model.nq) {
-    return Status::Error(who + ": q0 has " + std::to_string(q0.size()) + " values; the model has nq = " +
-                         std::to_string(model.nq) + " coordinates (see its coordinate names)");
+    return Status::Error(who + ": q0 has " + std::to_string(q0.size()) +
+                         " values; the model has nq = " + std::to_string(model.nq) +
+                         " coordinates (see its coordinate names)");
   }
   for (int k = 0; k < model.nq; ++k) {
     if (!std::isfinite(q0[k])) {
@@ -601,8 +603,7 @@ Result<TwoBoneChain> ResolveTwoBoneChain(const CharacterModel& model, const std:
       {chain.upper, &upper}, {chain.lower, &lower}, {chain.end, &end}};
   for (const auto& [index, name] : named) {
     if (index < 0) {
-      return Status::Error(who + ": body '" + *name + "' does not exist" +
-                           BodyHint(model, *name));
+      return Status::Error(who + ": body '" + *name + "' does not exist" + BodyHint(model, *name));
     }
   }
   if (chain.upper == chain.lower || !IsAncestorOrSelf(model, chain.upper, chain.lower)) {

@@ -5,12 +5,12 @@
 // damped least-squares solver, root locked, warm-started from the previous frame's solution
 // (target ≤ 50 µs per frame). Each reports the largest residual it left, checked by forward
 // kinematics after timing. Run with --benchmark_repetitions for medians with min and max.
+#include <benchmark/benchmark.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <vector>
-
-#include <benchmark/benchmark.h>
 
 #include "bench_support.h"
 #include "choreo/sdk/character.h"
@@ -83,9 +83,8 @@ void BM_TwoBoneBothFeet(benchmark::State& state) {
   int frame = 0;
   for (auto _ : state) {
     for (int f = 0; f < 2; ++f) {
-      benchmark::DoNotOptimize(sdk::SolveTwoBone(s.model, chains[f],
-                                                 s.targets[f][static_cast<size_t>(frame)],
-                                                 s.pole[f], q.data()));
+      benchmark::DoNotOptimize(sdk::SolveTwoBone(
+          s.model, chains[f], s.targets[f][static_cast<size_t>(frame)], s.pole[f], q.data()));
     }
     benchmark::ClobberMemory();
     frame = (frame + 1) % kFrames;
@@ -127,8 +126,8 @@ void BM_DlsTwoFeet(benchmark::State& state) {
     worst = std::max(worst, FootError(s, q, k));
   }
   state.counters["max_residual_m"] = worst;
-  state.counters["lm_iterations"] =
-      static_cast<double>(iterations) / static_cast<double>(std::max<int64_t>(1, state.iterations()));
+  state.counters["lm_iterations"] = static_cast<double>(iterations) /
+                                    static_cast<double>(std::max<int64_t>(1, state.iterations()));
   state.SetItemsProcessed(state.iterations());
 }
 

@@ -2,9 +2,10 @@
 // human. The percentages below are restated from de Leva (1996) Table 4 as transcribed in
 // ../shared/data/anthropometry.md, independently of the table in anthropometry.cc.
 //
-// Standing height here: in the neutral pose, the highest contact point (the head's End Site tip)
-// minus the lowest (a toe tip or sole corner); the centre of mass is measured from the same
-// lowest point.
+// Standing height here: in the neutral pose, the top of the highest contact sphere (the head's
+// End Site tip or crown, plus its radius) minus the bottom of the lowest (a toe tip or sole
+// corner, less its radius): the extent the simulators see. The centre of mass is measured from
+// the same lowest point.
 #include "choreo/sdk/anthropometry.h"
 
 #include <gmock/gmock.h>
@@ -27,9 +28,9 @@ using ::testing::HasSubstr;
 // mass % of body mass, male and female (Table 4; the head and trunk rows' masses are shared by
 // their alternative landmarks)
 const std::map<std::string, std::pair<double, double>> kMassPercent = {
-    {"head", {6.94, 6.68}},        {"trunk", {43.46, 42.57}},    {"upper_trunk", {15.96, 15.45}},
+    {"head", {6.94, 6.68}},        {"trunk", {43.46, 42.57}},       {"upper_trunk", {15.96, 15.45}},
     {"mid_trunk", {16.33, 14.65}}, {"lower_trunk", {11.17, 12.47}}, {"upper_arm", {2.71, 2.55}},
-    {"forearm", {1.62, 1.38}},     {"hand", {0.61, 0.56}},       {"thigh", {14.16, 14.78}},
+    {"forearm", {1.62, 1.38}},     {"hand", {0.61, 0.56}},          {"thigh", {14.16, 14.78}},
     {"shank", {4.33, 4.81}},       {"foot", {1.37, 1.29}}};
 
 double Percent(const std::string& segment, DeLevaSex sex) {
@@ -59,10 +60,10 @@ CharacterModel CmuModel() {
   return c.ok() ? c->model : CharacterModel{};
 }
 
-#define SKIP_WITHOUT_CAPTURE()                                                            \
-  if (!std::ifstream(SharedCapture()).good()) {                                          \
-    GTEST_SKIP() << "the shared CMU capture is not at " << SharedCapture()               \
-                 << " (set CHOREO_SHARED_DATA to the shared data folder)";              \
+#define SKIP_WITHOUT_CAPTURE()                                             \
+  if (!std::ifstream(SharedCapture()).good()) {                            \
+    GTEST_SKIP() << "the shared CMU capture is not at " << SharedCapture() \
+                 << " (set CHOREO_SHARED_DATA to the shared data folder)"; \
   }
 
 struct Heights {
@@ -77,8 +78,8 @@ Heights Measure(const CharacterModel& m) {
   double lo = 1e9, hi = -1e9;
   for (const ContactPoint& c : m.contacts) {
     const double z = PointPosition(kin, c.body, c.position).z();
-    lo = std::min(lo, z);
-    hi = std::max(hi, z);
+    lo = std::min(lo, z - c.radius);
+    hi = std::max(hi, z + c.radius);
   }
   return {hi - lo, CenterOfMass(m, kin).z() - lo};
 }
@@ -101,6 +102,7 @@ void ExpectDeLeva(const CharacterModel& m, const DeLevaReport& rep, const DeLeva
     EXPECT_NEAR(s.mass, sum, 1e-12) << s.name;
   }
   const Heights h = Measure(m);
+  ::testing::Test::RecordProperty("com_height_ratio", std::to_string(h.com / h.standing));
   EXPECT_GE(h.com, 0.53 * h.standing);
   EXPECT_LE(h.com, 0.59 * h.standing);
 }
@@ -116,7 +118,6 @@ TEST(DeLeva, BodiesForTheCmuSkeletonOfTheSharedCapture) {
   ExpectDeLeva(m, rep.value(), opt, 16);
   const Heights h = Measure(m);
   RecordProperty("standing_height_m", std::to_string(h.standing));
-  RecordProperty("com_height_ratio", std::to_string(h.com / h.standing));
 
   // the thigh's length is the LeftKnee OFFSET of the file; its centre of mass lies 40.95 % of
   // the way from the hip to the knee
@@ -130,14 +131,13 @@ TEST(DeLeva, BodiesForTheCmuSkeletonOfTheSharedCapture) {
   const Eigen::VectorXd q = m.NeutralQ();
   ForwardKinematics(m, q.data(), kin);
   const int hip = m.FindBody("LeftHip"), knee = m.FindBody("LeftKnee");
-  const Eigen::Vector3d expected = kin.body[static_cast<size_t>(hip)].p +
-                                   0.4095 * (kin.body[static_cast<size_t>(knee)].p -
-                                             kin.body[static_cast<size_t>(hip)].p);
+  const Eigen::Vector3d expected =
+      kin.body[static_cast<size_t>(hip)].p +
+      0.4095 * (kin.body[static_cast<size_t>(knee)].p - kin.body[static_cast<size_t>(hip)].p);
   EXPECT_LT((PointPosition(kin, hip, m.bodies[static_cast<size_t>(hip)].com) - expected).norm(),
             1e-12);
   // the zero-offset joints and the toes carry their folded share, the rest its segment
-  EXPECT_NEAR(m.bodies[static_cast<size_t>(m.FindBody("LeftToe"))].mass, 0.05 * 75 * 0.0137,
-              1e-12);
+  EXPECT_NEAR(m.bodies[static_cast<size_t>(m.FindBody("LeftToe"))].mass, 0.05 * 75 * 0.0137, 1e-12);
   EXPECT_NEAR(m.bodies[static_cast<size_t>(m.FindBody("LeftAnkle"))].mass, 0.95 * 75 * 0.0137,
               1e-12);
 }

@@ -101,8 +101,8 @@ TEST(Ik, RandomReachableFootAndHandTargetsConvergeWithinTheLimits) {
     // from the neutral pose, whose straight knees and elbows sit on their limits
     Result<IkSolution> r = InverseKinematics(m, m.NeutralQ(), specs);
     ASSERT_TRUE(r.ok()) << r.status().message();
-    EXPECT_TRUE(r->report.converged) << "trial " << trial << " residual "
-                                     << r->report.max_position_residual;
+    EXPECT_TRUE(r->report.converged)
+        << "trial " << trial << " residual " << r->report.max_position_residual;
     EXPECT_TRUE(r->report.reachable);
     for (const IkTargetSpec& s : specs) {
       const double err = (WorldPoint(m, r->q, m.FindBody(s.body), s.point) - s.position).norm();
@@ -171,6 +171,27 @@ TEST(Ik, AnUnreachableTargetIsReportedWithTheDistanceBeyondReach) {
   EXPECT_NEAR(r->q[m.q_index[static_cast<size_t>(m.FindBody("shank_l"))]], 0.0, 1e-6);
   EXPECT_NEAR((got - hip).normalized().dot(dir), 1.0, 1e-9);
   ExpectWithinLimits(m, r->q);
+}
+
+TEST(Ik, WithTheRootFreeAFootBeyondTheLegsReachIsMet) {
+  const CharacterModel m = Human();
+  const Eigen::VectorXd q0 = m.NeutralQ();
+  const int foot = m.FindBody("foot_l");
+  IkTargetSpec s;
+  s.body = "foot_l";
+  s.position = WorldPoint(m, q0, foot, Eigen::Vector3d::Zero()) + Eigen::Vector3d(0.0, 0.0, -0.2);
+  Result<IkSolution> locked = InverseKinematics(m, q0, {s});
+  ASSERT_TRUE(locked.ok());
+  EXPECT_FALSE(locked->report.reachable);
+  IkOptions opt;
+  opt.move_root = true;
+  Result<IkSolution> free = InverseKinematics(m, q0, {s}, opt);
+  ASSERT_TRUE(free.ok());
+  EXPECT_TRUE(free->report.reachable);
+  EXPECT_LE((WorldPoint(m, free->q, foot, Eigen::Vector3d::Zero()) - s.position).norm(), 1e-8);
+  EXPECT_LT(free->q[2], q0[2]);  // the pelvis came down
+  // the root's quaternion stays a unit quaternion
+  EXPECT_NEAR(free->q.segment<4>(3).norm(), 1.0, 1e-12);
 }
 
 TEST(Ik, AJointLimitStopsTheSolutionOnTheLimit) {
@@ -339,7 +360,8 @@ TEST(TwoBone, ATargetOutOfReachStraightensTheLimbTowardsIt) {
   const double reach = (kin.body[static_cast<size_t>(chain->end)].p - A).norm();
   const Eigen::Vector3d dir = Eigen::Vector3d(0.3, -0.2, -1.0).normalized();
   const Eigen::Vector3d T = A + (reach + 0.25) * dir;
-  const TwoBoneReport rep = SolveTwoBone(m, chain.value(), T, A + Eigen::Vector3d(1, 0, 0), q.data());
+  const TwoBoneReport rep =
+      SolveTwoBone(m, chain.value(), T, A + Eigen::Vector3d(1, 0, 0), q.data());
   EXPECT_FALSE(rep.reachable);
   ForwardKinematics(m, q.data(), kin);
   const Eigen::Vector3d C = kin.body[static_cast<size_t>(chain->end)].p;
@@ -404,7 +426,8 @@ TEST(TwoBone, EulerAndBallJointsOfABvhSkeletonReachExactly) {
       ForwardKinematics(m, q.data(), kin);
       const Eigen::Vector3d A = kin.body[static_cast<size_t>(chain->upper)].p;
       // world: Z up, the skeleton faces −Y (file +Z), so the knee's pole is in front at −Y
-      const Eigen::Vector3d T = A + Eigen::Vector3d(0.15 * u(rng), 0.15 * u(rng), -0.75 + 0.07 * u(rng));
+      const Eigen::Vector3d T =
+          A + Eigen::Vector3d(0.15 * u(rng), 0.15 * u(rng), -0.75 + 0.07 * u(rng));
       const Eigen::Vector3d P = A + Eigen::Vector3d(0.1 * u(rng), -1.0, -0.3);
       const TwoBoneReport rep = SolveTwoBone(m, chain.value(), T, P, q.data());
       EXPECT_TRUE(rep.reachable);
@@ -419,7 +442,8 @@ TEST(TwoBone, BadChainsAreNamed) {
   const CharacterModel m = Human();
   Result<TwoBoneChain> r = ResolveTwoBoneChain(m, "thigh_l", "shin_l", "ankle_l_link");
   ASSERT_FALSE(r.ok());
-  EXPECT_THAT(r.status().message(), HasSubstr("body 'shin_l' does not exist; did you mean 'shank_l'"));
+  EXPECT_THAT(r.status().message(),
+              HasSubstr("body 'shin_l' does not exist; did you mean 'shank_l'"));
   r = ResolveTwoBoneChain(m, "thigh_l", "shank_r", "ankle_r_link");
   ASSERT_FALSE(r.ok());
   EXPECT_THAT(r.status().message(), HasSubstr("'shank_r' is not below 'thigh_l'"));

@@ -10,11 +10,10 @@
 // of gyration about its long, sagittal (front–back) and transverse (left–right) axes.
 #pragma once
 
+#include <Eigen/Core>
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "choreo/sdk/character.h"
 #include "choreo/sdk/export.h"

@@ -11,12 +11,11 @@
 // set-up alone would outweigh (the benchmark's 50 µs per frame), and the SDK does not link Ceres.
 #pragma once
 
-#include <string>
-#include <vector>
-
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <string>
+#include <vector>
 
 #include "choreo/sdk/character.h"
 #include "choreo/sdk/export.h"
@@ -30,8 +29,8 @@ namespace choreo::sdk {
 /// One goal for the solver: the body-fixed `point` of `body` should sit at the world `position`
 /// and, with `has_orientation`, the body frame should have the world `orientation`.
 struct IkTarget {
-  int body = 0;                                     ///< body index in the model
-  Eigen::Vector3d point = Eigen::Vector3d::Zero();  ///< in the body frame, m
+  int body = 0;                                        ///< body index in the model
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();     ///< in the body frame, m
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< world, m
   bool has_orientation = false;
   Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  ///< world, unit
@@ -85,22 +84,22 @@ struct IkReport {
   /// The solver stopped at a least-squares minimum above the tolerance (the targets, as given,
   /// are out of reach) rather than at max_iterations.
   bool stalled = false;
-  double max_position_residual = 0.0;     ///< m
-  double max_orientation_residual = 0.0;  ///< rad
+  double max_position_residual = 0.0;        ///< m
+  double max_orientation_residual = 0.0;     ///< rad
   std::vector<double> position_residual;     ///< per target, m
-  std::vector<double> orientation_residual;   ///< per target, rad (0 without orientation)
-  int coordinates_at_limit = 0;  ///< limited coordinates that end exactly on a limit
+  std::vector<double> orientation_residual;  ///< per target, rad (0 without orientation)
+  int coordinates_at_limit = 0;              ///< limited coordinates that end exactly on a limit
 };
 
 /// Reusable buffers, so repeated solves (one per frame) allocate nothing once sized. One per
 /// thread; the contents between calls are scratch.
 struct CHOREO_SDK_API IkWorkspace {
   Kinematics<double> kin;
-  std::vector<int> columns;       ///< the velocities being solved for
-  std::vector<char> relevant;     ///< targets × columns: the column moves the target
-  std::vector<char> fixed;        ///< per column: held on a limit in this step
-  std::vector<int> column_body;   ///< per column: the body whose joint owns it
-  std::vector<int> column_q;      ///< per column: its coordinate if limited, else -1
+  std::vector<int> columns;      ///< the velocities being solved for
+  std::vector<char> relevant;    ///< targets × columns: the column moves the target
+  std::vector<char> fixed;       ///< per column: held on a limit in this step
+  std::vector<int> column_body;  ///< per column: the body whose joint owns it
+  std::vector<int> column_q;     ///< per column: its coordinate if limited, else -1
   std::vector<double> column_lower, column_upper;  ///< per column: its limits
   Eigen::MatrixXd jacobian, jacobian_free, normal;
   Eigen::VectorXd residual, residual_try, step, delta, full_step, rhs, q_try, q_best, q_start, y;
@@ -115,8 +114,7 @@ struct CHOREO_SDK_API IkWorkspace {
 /// of the same size.
 CHOREO_SDK_API const IkReport& SolveIk(const CharacterModel& model,
                                        const std::vector<IkTarget>& targets,
-                                       const IkOptions& options, double* q,
-                                       IkWorkspace& workspace);
+                                       const IkOptions& options, double* q, IkWorkspace& workspace);
 
 /// The solution of InverseKinematics.
 struct IkSolution {
@@ -151,12 +149,9 @@ struct TwoBoneChain {
 
 /// Finds the bodies by name and checks the chain: lower below upper, end below lower, the joint
 /// types above. Errors name the chain, the body and what is allowed.
-CHOREO_SDK_API Result<TwoBoneChain> ResolveTwoBoneChain(const CharacterModel& model,
-                                                        const std::string& upper,
-                                                        const std::string& lower,
-                                                        const std::string& end,
-                                                        const Eigen::Vector3d& end_point = {0, 0,
-                                                                                            0});
+CHOREO_SDK_API Result<TwoBoneChain> ResolveTwoBoneChain(
+    const CharacterModel& model, const std::string& upper, const std::string& lower,
+    const std::string& end, const Eigen::Vector3d& end_point = {0, 0, 0});
 
 /// What SolveTwoBone did.
 struct TwoBoneReport {
