@@ -99,6 +99,7 @@ void BM_TwoBoneBothFeet(benchmark::State& state) {
     worst = std::max(worst, FootError(s, q, k));
   }
   state.counters["max_residual_m"] = worst;
+  state.counters["lm_iterations"] = 0.0;  // closed form (the CSV needs every counter in each row)
   state.SetItemsProcessed(state.iterations());
 }
 
