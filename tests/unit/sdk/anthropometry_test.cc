@@ -1,6 +1,6 @@
-// de Leva bodies for the shared CMU capture's skeleton, the digest-003 §8 skeleton and the built-in
-// human. The percentages below are restated from de Leva (1996) Table 4 as transcribed in
-// ../shared/data/anthropometry.md, independently of the table in anthropometry.cc.
+// de Leva bodies for the skeleton of the CMU capture (data/mocap), the digest-003 §8 skeleton and
+// the built-in human. The percentages below are restated from de Leva (1996) Table 4 as transcribed
+// in shared/data/anthropometry.md, independently of the table in anthropometry.cc.
 //
 // Standing height here: in the neutral pose, the top of the highest contact sphere (the head's
 // End Site tip or crown, plus its radius) minus the bottom of the lowest (a toe tip or sole
@@ -11,14 +11,13 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include <cstdlib>
-#include <fstream>
 #include <map>
 #include <string>
 
 #include "choreo/sdk/bvh.h"
 #include "choreo/sdk/character.h"
 #include "choreo/sdk/kinematics.h"
+#include "choreo/sdk/motion.h"
 
 namespace choreo::sdk {
 namespace {
@@ -40,31 +39,19 @@ double Percent(const std::string& segment, DeLevaSex sex) {
   return sex == DeLevaSex::kMale ? p.first : p.second;
 }
 
-std::string SharedCapture() {
-  if (const char* dir = std::getenv("CHOREO_SHARED_DATA")) {
-    return std::string(dir) + "/mocap/cmu_131_02.bvh";
-  }
-  // the checkout's sibling ../shared (tests/data → ../../../shared)
-  return std::string(CHOREO_TEST_DATA_DIR) + "/../../../shared/data/mocap/cmu_131_02.bvh";
-}
+std::string CmuCapture() { return std::string(CHOREO_DATA_DIR) + "/mocap/cmu_131_02.bvh"; }
 
 CharacterModel CmuModel() {
-  const std::string path = SharedCapture();
+  const std::string path = CmuCapture();
   Result<BvhFile> file = ReadBvh(path);
   EXPECT_TRUE(file.ok()) << file.status().message();
   if (!file.ok()) return {};
   BvhImportOptions opt;
   opt.scale = 0.056444;  // the database's unit (its FAQ)
-  Result<BvhCharacter> c = BvhToCharacter(file.value(), opt);
+  Result<Motion> c = BvhToCharacter(file.value(), opt);
   EXPECT_TRUE(c.ok()) << c.status().message();
-  return c.ok() ? c->model : CharacterModel{};
+  return c.ok() ? *c->model : CharacterModel{};
 }
-
-#define SKIP_WITHOUT_CAPTURE()                                             \
-  if (!std::ifstream(SharedCapture()).good()) {                            \
-    GTEST_SKIP() << "the shared CMU capture is not at " << SharedCapture() \
-                 << " (set CHOREO_SHARED_DATA to the shared data folder)"; \
-  }
 
 struct Heights {
   double standing = 0.0;  // m
@@ -107,8 +94,7 @@ void ExpectDeLeva(const CharacterModel& m, const DeLevaReport& rep, const DeLeva
   EXPECT_LE(h.com, 0.59 * h.standing);
 }
 
-TEST(DeLeva, BodiesForTheCmuSkeletonOfTheSharedCapture) {
-  SKIP_WITHOUT_CAPTURE();
+TEST(DeLeva, BodiesForTheSkeletonOfTheCmuCapture) {
   CharacterModel m = CmuModel();
   ASSERT_FALSE(m.bodies.empty());
   const DeLevaOptions opt;  // 75 kg, male
@@ -143,7 +129,6 @@ TEST(DeLeva, BodiesForTheCmuSkeletonOfTheSharedCapture) {
 }
 
 TEST(DeLeva, AJointNoSegmentListsIsAnErrorNamingItAndTheSegmentsLeft) {
-  SKIP_WITHOUT_CAPTURE();
   CharacterModel m = CmuModel();
   ASSERT_FALSE(m.bodies.empty());
   m.bodies[static_cast<size_t>(m.FindBody("LeftKnee"))].name = "LeftKneeExtra";
@@ -309,9 +294,9 @@ CharacterModel Digest003Model() {
   EXPECT_TRUE(file.ok()) << file.status().message();
   BvhImportOptions opt;
   opt.scale = 1.0;
-  Result<BvhCharacter> c = BvhToCharacter(file.value(), opt);
+  Result<Motion> c = BvhToCharacter(file.value(), opt);
   EXPECT_TRUE(c.ok()) << c.status().message();
-  return c->model;
+  return *c->model;
 }
 
 TEST(DeLeva, BodiesForTheDigest003SkeletonMaleAndFemale) {

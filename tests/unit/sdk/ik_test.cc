@@ -6,13 +6,16 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iomanip>
 #include <random>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "choreo/sdk/bvh.h"
 #include "choreo/sdk/character.h"
 #include "choreo/sdk/kinematics.h"
+#include "choreo/sdk/motion.h"
 
 namespace choreo::sdk {
 namespace {
@@ -46,6 +49,12 @@ Eigen::VectorXd RandomPose(const CharacterModel& m, std::mt19937& rng, double ba
     }
   }
   return q;
+}
+
+std::string Sci(double x) {
+  std::ostringstream s;
+  s << std::scientific << std::setprecision(2) << x;
+  return s.str();
 }
 
 Eigen::Vector3d WorldPoint(const CharacterModel& m, const Eigen::VectorXd& q, int body,
@@ -113,7 +122,7 @@ TEST(Ik, RandomReachableFootAndHandTargetsConvergeWithinTheLimits) {
     // the root is locked by default
     for (int k = 0; k < 7; ++k) EXPECT_EQ(r->q[k], m.NeutralQ()[k]);
   }
-  RecordProperty("worst_position_residual_m", std::to_string(worst));
+  RecordProperty("worst_position_residual_m", Sci(worst));
 }
 
 TEST(Ik, FootPositionAndOrientationTargetsConverge) {
@@ -344,8 +353,8 @@ TEST(TwoBone, LegsAndArmsReachTheTargetExactlyWithTheMiddleJointInThePolePlane) 
       worst_plane = std::max(worst_plane, plane);
     }
   }
-  RecordProperty("worst_end_error_m", std::to_string(worst_end));
-  RecordProperty("worst_plane_distance_m", std::to_string(worst_plane));
+  RecordProperty("worst_end_error_m", Sci(worst_end));
+  RecordProperty("worst_plane_distance_m", Sci(worst_plane));
 }
 
 TEST(TwoBone, ATargetOutOfReachStraightensTheLimbTowardsIt) {
@@ -409,16 +418,16 @@ TEST(TwoBone, EulerAndBallJointsOfABvhSkeletonReachExactly) {
   ASSERT_TRUE(file.ok()) << file.status().message();
   BvhImportOptions opt;
   opt.scale = 1.0;
-  Result<BvhCharacter> euler = BvhToCharacter(file.value(), opt);
+  Result<Motion> euler = BvhToCharacter(file.value(), opt);
   ASSERT_TRUE(euler.ok()) << euler.status().message();
-  const BvhCharacter ball = ToQuaternionJoints(euler->model, euler->motion);
-  for (const BvhCharacter* c : {static_cast<const BvhCharacter*>(&euler.value()), &ball}) {
-    const CharacterModel& m = c->model;
+  const Motion ball = ToQuaternionJoints(euler.value());
+  for (const Motion* c : {static_cast<const Motion*>(&euler.value()), &ball}) {
+    const CharacterModel& m = *c->model;
     // a BVH knee bends about its x axis
     Result<TwoBoneChain> chain = ResolveTwoBoneChain(m, "LeftUpLeg", "LeftLeg", "LeftFoot");
     ASSERT_TRUE(chain.ok()) << chain.status().message();
     chain->lower_axis = Eigen::Vector3d::UnitX();
-    Eigen::VectorXd q = Eigen::Map<const Eigen::VectorXd>(c->motion.frame(m, 0), m.nq);
+    Eigen::VectorXd q = c->FrameVector(0);
     std::mt19937 rng(9);
     std::uniform_real_distribution<double> u(-1.0, 1.0);
     for (int trial = 0; trial < 30; ++trial) {

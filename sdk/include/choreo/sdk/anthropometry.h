@@ -1,6 +1,7 @@
 // Segment masses, centres of mass and inertias for skeletons that have none (a BVH capture), from
 // de Leva (1996), "Adjustments to Zatsiorsky-Seluyanov's segment inertia parameters", J. Biomech.
-// 29(9):1223-1230, Table 4 (docs: ../shared/data/anthropometry.md lists the sources and checks).
+// 29(9):1223-1230, Table 4 (shared/data/anthropometry.md lists the sources and the checks run on
+// them).
 //
 // Each body of the skeleton is assigned to one of de Leva's segments (head, the three trunk parts
 // or the whole trunk, and per side upper arm, forearm, hand, thigh, shank, foot). The segment's
@@ -30,7 +31,7 @@ struct DeLevaOptions {
   DeLevaSex sex = DeLevaSex::kMale;
   /// Segment → bodies, the first of which carries the segment's mass; the others are folded into
   /// it (below). Empty: the built-in mapping whose names the model uses (the CMU conversion of
-  /// the shared capture, the built-in human, the digest 003 §8 skeleton). Segment names are
+  /// the capture in data/mocap, the built-in human, the digest 003 §8 skeleton). Segment names are
   /// those of DeLevaSegmentNames(); give either "trunk" or its three parts.
   std::vector<std::pair<std::string, std::vector<std::string>>> mapping;
   /// The share of its segment's mass each folded body gets (0 < share, total per segment < 0.5):
