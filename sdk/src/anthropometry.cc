@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <memory>
 #include <set>
 #include <sstream>
 
@@ -527,6 +528,21 @@ Result<DeLevaReport> ApplyDeLevaBodies(CharacterModel& model, const DeLevaOption
   if (!valid_status.ok()) return Status::Error(who + ": " + valid_status.message());
   model = std::move(out);
   return report;
+}
+
+Result<Motion> WithDeLevaBodies(const Motion& motion, const DeLevaOptions& options,
+                                DeLevaReport* report) {
+  if (!motion.model) {
+    return Status::Error("de Leva bodies for motion '" + motion.source + "': it has no model");
+  }
+  CharacterModel model = *motion.model;
+  if (model.source.empty()) model.source = motion.source;
+  Result<DeLevaReport> applied = ApplyDeLevaBodies(model, options);
+  if (!applied.ok()) return applied.status();
+  if (report) *report = std::move(applied).value();
+  Motion out = motion;
+  out.model = std::make_shared<const CharacterModel>(std::move(model));
+  return out;
 }
 
 }  // namespace choreo::sdk

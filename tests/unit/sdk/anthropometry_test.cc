@@ -128,6 +128,25 @@ TEST(DeLeva, BodiesForTheSkeletonOfTheCmuCapture) {
               1e-12);
 }
 
+TEST(DeLeva, AMotionGetsANewModelWithTheSameCoordinates) {
+  Result<BvhFile> file = ReadBvh(CmuCapture());
+  ASSERT_TRUE(file.ok()) << file.status().message();
+  BvhImportOptions opt;
+  opt.scale = 0.056444;
+  Result<Motion> motion = BvhToCharacter(file.value(), opt);
+  ASSERT_TRUE(motion.ok());
+  DeLevaReport report;
+  DeLevaOptions de_leva;
+  de_leva.total_mass = 68.0;
+  Result<Motion> heavy = WithDeLevaBodies(motion.value(), de_leva, &report);
+  ASSERT_TRUE(heavy.ok()) << heavy.status().message();
+  EXPECT_NE(heavy->model, motion->model);
+  EXPECT_EQ(heavy->q, motion->q);
+  EXPECT_NEAR(heavy->model->TotalMass(), 68.0, 1e-12);
+  EXPECT_EQ(report.segments.size(), 16u);
+  EXPECT_NE(motion->model->TotalMass(), 68.0);  // the original model is untouched
+}
+
 TEST(DeLeva, AJointNoSegmentListsIsAnErrorNamingItAndTheSegmentsLeft) {
   CharacterModel m = CmuModel();
   ASSERT_FALSE(m.bodies.empty());

@@ -447,6 +447,56 @@ TEST(TwoBone, EulerAndBallJointsOfABvhSkeletonReachExactly) {
   }
 }
 
+TEST(TwoBone, OnTheCmuCaptureEveryFramesKneeAndAnkleAreReproduced) {
+  // the capture's own ankle as the target and its own knee as the pole: with the bone lengths
+  // fixed, the only solution puts the knee back where the capture has it
+  Result<BvhFile> file = ReadBvh(std::string(CHOREO_DATA_DIR) + "/mocap/cmu_131_02.bvh");
+  ASSERT_TRUE(file.ok()) << file.status().message();
+  BvhImportOptions opt;
+  opt.scale = 0.056444;
+  Result<Motion> motion = BvhToCharacter(file.value(), opt);
+  ASSERT_TRUE(motion.ok()) << motion.status().message();
+  const CharacterModel& m = *motion->model;
+  double worst_ankle = 0.0, worst_knee = 0.0, worst_dls = 0.0;
+  for (const char* side : {"Left", "Right"}) {
+    const std::string s = side;
+    Result<TwoBoneChain> chain = ResolveTwoBoneChain(m, s + "Hip", s + "Knee", s + "Ankle");
+    ASSERT_TRUE(chain.ok()) << chain.status().message();
+    std::vector<IkTarget> toe(1);
+    toe[0].body = m.FindBody(s + "Toe");
+    IkWorkspace ws;
+    for (size_t f = 0; f < motion->frame_count(); f += 25) {
+      const Eigen::VectorXd captured = motion->FrameVector(f);
+      Kinematics<double> kin;
+      ForwardKinematics(m, captured.data(), kin);
+      const Eigen::Vector3d K = kin.body[static_cast<size_t>(chain->lower)].p;
+      const Eigen::Vector3d T = kin.body[static_cast<size_t>(chain->end)].p;
+      toe[0].position = kin.body[static_cast<size_t>(toe[0].body)].p;
+      // the root from the capture, every joint below it neutral
+      Eigen::VectorXd q = m.NeutralQ();
+      q.head(6) = captured.head(6);
+      Eigen::VectorXd q_dls = q;
+      const TwoBoneReport rep = SolveTwoBone(m, chain.value(), T, K, q.data());
+      EXPECT_TRUE(rep.reachable) << side << " frame " << f;
+      ForwardKinematics(m, q.data(), kin);
+      worst_ankle = std::max(worst_ankle, (kin.body[static_cast<size_t>(chain->end)].p - T).norm());
+      worst_knee = std::max(worst_knee, (kin.body[static_cast<size_t>(chain->lower)].p - K).norm());
+      // the least-squares solver meets the toe joint from the same start
+      const IkReport& r = SolveIk(m, toe, IkOptions{}, q_dls.data(), ws);
+      EXPECT_TRUE(r.converged) << side << " frame " << f;
+      ForwardKinematics(m, q_dls.data(), kin);
+      worst_dls = std::max(worst_dls,
+                           (kin.body[static_cast<size_t>(toe[0].body)].p - toe[0].position).norm());
+    }
+  }
+  EXPECT_LE(worst_ankle, 1e-12);
+  EXPECT_LE(worst_knee, 1e-9);
+  EXPECT_LE(worst_dls, 1e-8);
+  RecordProperty("worst_ankle_m", Sci(worst_ankle));
+  RecordProperty("worst_knee_m", Sci(worst_knee));
+  RecordProperty("worst_toe_dls_m", Sci(worst_dls));
+}
+
 TEST(TwoBone, BadChainsAreNamed) {
   const CharacterModel m = Human();
   Result<TwoBoneChain> r = ResolveTwoBoneChain(m, "thigh_l", "shin_l", "ankle_l_link");

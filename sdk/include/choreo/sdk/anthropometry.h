@@ -18,6 +18,7 @@
 
 #include "choreo/sdk/character.h"
 #include "choreo/sdk/export.h"
+#include "choreo/sdk/motion.h"
 #include "choreo/sdk/status.h"
 
 namespace choreo::sdk {
@@ -75,5 +76,12 @@ CHOREO_SDK_API std::vector<std::pair<std::string, std::vector<std::string>>> DeL
 /// On error the model is unchanged.
 CHOREO_SDK_API Result<DeLevaReport> ApplyDeLevaBodies(CharacterModel& model,
                                                       const DeLevaOptions& options = {});
+
+/// The same motion on a copy of its model with de Leva bodies (what read_bvh(..., body="de_leva")
+/// needs: the coordinates are unchanged, the model is new, the motion's source names the errors).
+/// `report`, when given, receives what ApplyDeLevaBodies did.
+CHOREO_SDK_API Result<Motion> WithDeLevaBodies(const Motion& motion,
+                                               const DeLevaOptions& options = {},
+                                               DeLevaReport* report = nullptr);
 
 }  // namespace choreo::sdk
