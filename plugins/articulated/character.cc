@@ -84,6 +84,9 @@ ArticulatedCharacter::ArticulatedCharacter(sdk::CharacterModel model, const Cont
   q0_.assign(n.data(), n.data() + n.size());
   v0_.assign(static_cast<size_t>(model_.nv), 0.0);
   unactuated_ = model_.UnactuatedVelocities();
+  for (int i = 0; i < model_.nv; ++i) {
+    if (unactuated_[static_cast<size_t>(i)]) root_velocities_.push_back(i);
+  }
   for (const sdk::ContactPoint& c : model_.contacts) contact_link_.push_back(dyn_.BodyLink(c.body));
   tau_.assign(static_cast<size_t>(model_.nv), 0.0);
   dyn_.Resize(ws_);
@@ -159,9 +162,17 @@ void ArticulatedCharacter::InitState(sdk::StateView state) const {
 }
 
 std::vector<sdk::CommandSlot> ArticulatedCharacter::CommandSlots() const {
-  return {{"torque", model_.nv, true, 0.0,
-           "Joint torques (N·m, or N on prismatic joints), one per velocity; the root's are "
-           "ignored."}};
+  std::vector<sdk::CommandSlot> slots = {
+      {"torque", model_.nv, true, 0.0,
+       "Joint torques (N·m, or N on prismatic joints), one per velocity; the root's are "
+       "ignored."}};
+  if (!root_velocities_.empty()) {
+    slots.push_back({"root_force", static_cast<int32_t>(root_velocities_.size()), true, 0.0,
+                     "Generalised forces on the root's velocities (a free root: world force in "
+                     "N, then body-frame torque in N·m): a hand of god for tracking, not a joint "
+                     "torque."});
+  }
+  return slots;
 }
 
 sdk::Status ArticulatedCharacter::Prepare(sdk::PrepareContext& scene) {
@@ -199,6 +210,13 @@ void ArticulatedCharacter::JointForces(sdk::ConstStateView state, std::span<cons
   const int nv = model_.nv;
   for (int i = 0; i < nv; ++i) {
     tau[i] = unactuated_[static_cast<size_t>(i)] || commands.empty() ? 0.0 : commands[static_cast<size_t>(i)];
+  }
+  // the 'root_force' slot follows 'torque'
+  const size_t roots = root_velocities_.size();
+  if (roots > 0 && commands.size() >= static_cast<size_t>(nv) + roots) {
+    for (size_t k = 0; k < roots; ++k) {
+      tau[root_velocities_[k]] += commands[static_cast<size_t>(nv) + k];
+    }
   }
   for (size_t b = 0; b < model_.bodies.size(); ++b) {
     const sdk::Joint& j = model_.bodies[b].joint;

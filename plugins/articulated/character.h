@@ -99,6 +99,7 @@ class ArticulatedCharacter final : public sdk::Simulator, public sdk::CharacterA
   std::vector<Plane> planes_;
   uint64_t planes_version_ = ~0ull;
   std::vector<bool> unactuated_;
+  std::vector<int> root_velocities_;  // the unactuated ones, in order: the 'root_force' slot
   std::vector<int> contact_link_;
   std::vector<double> contact_k_, contact_c_;  // per contact point, after FitToStep
   std::vector<double> limit_k_, limit_c_;      // per velocity, after FitToStep

@@ -9,6 +9,51 @@
 
 namespace choreo::articulated {
 
+namespace {
+
+bool UsesEulerJoints(const sdk::CharacterModel& model) {
+  for (const sdk::Body& b : model.bodies) {
+    if (b.joint.type == sdk::JointType::kEuler3 || b.joint.type == sdk::JointType::kFreeEuler) {
+      return true;
+    }
+  }
+  return false;
+}
+
+// The target motion the settings name: the one place it comes from, so a future in-memory
+// source (a MOTION parameter) changes this function only. It is read with the character's kind
+// of joints (Euler for a character loaded from a BVH file, quaternions otherwise).
+sdk::Result<sdk::Motion> LoadTargetMotion(const PdSettings& settings,
+                                          const sdk::CharacterModel& character) {
+  sdk::MotionReadOptions options;
+  options.scale = settings.motion_scale;
+  options.y_up = settings.motion_y_up;
+  options.quaternions = !UsesEulerJoints(character);
+  auto motion = sdk::ReadMotion(settings.motion, options);
+  if (!motion.ok()) return sdk::Status::Error("parameter 'motion': " + motion.status().message());
+  return motion;
+}
+
+// "coordinate 7 is 'a' in the motion and 'b' in the character", or "" when they agree
+std::string FirstMismatch(const sdk::CharacterModel& motion, const sdk::CharacterModel& character) {
+  const std::vector<std::string> a = motion.CoordinateNames(), b = character.CoordinateNames();
+  const std::string counts =
+      a.size() == b.size() ? "" : " (the motion has " + std::to_string(a.size()) +
+                                      " coordinates, the character " + std::to_string(b.size()) + ")";
+  const size_t n = std::min(a.size(), b.size());
+  for (size_t i = 0; i < n; ++i) {
+    if (a[i] != b[i]) {
+      return "coordinate " + std::to_string(i) + " is '" + a[i] + "' in the motion and '" + b[i] +
+             "' in the character" + counts;
+    }
+  }
+  if (a.size() == b.size()) return "";
+  return "coordinate " + std::to_string(n) + " ('" + (a.size() > n ? a[n] : b[n]) + "') is only in " +
+         (a.size() > n ? "the motion" : "the character") + counts;
+}
+
+}  // namespace
+
 sdk::FieldList<PdSettings> PdSettings::Fields() {
   using S = PdSettings;
   return sdk::Fields<S>(
@@ -23,7 +68,23 @@ sdk::FieldList<PdSettings> PdSettings::Fields() {
       sdk::Field("kd_list", &S::kd_list, "N*m*s/rad", {0.0, 1e9},
                  "Per-velocity derivative gains (nv values; [] = kd everywhere)."),
       sdk::Field("targets", &S::targets, "1", sdk::kAnyReal,
-                 "Target coordinates q* (nq values; [] = hold the pose at the first step)."));
+                 "Target coordinates q* (nq values; [] = hold the pose at the first step)."),
+      sdk::PathField("motion", &S::motion,
+                     "A BVH file whose frames are the target q*(t), sampled at the world time, "
+                     "its manifold velocity the target v* (\"\" = the fixed 'targets')."),
+      sdk::Field("motion_scale", &S::motion_scale, "m", {1e-6, 1e3},
+                 "Metres per unit of the motion's BVH file."),
+      sdk::Field("motion_y_up", &S::motion_y_up, "The motion's BVH file is Y-up."),
+      sdk::EnumField("motion_end", &S::motion_end, "loop|hold",
+                     "Past the motion's last frame: start again at the first one, or hold the "
+                     "last."),
+      sdk::EnumField("root", &S::root, "free|track",
+                     "The root's velocities: free (no force: the character balances or falls), or "
+                     "tracked by a PD through the target's 'root_force' slot (a hand of god)."),
+      sdk::Field("root_kp", &S::root_kp, "N/m", {0.0, 1e9},
+                 "Root tracking stiffness (N/m on translations, N*m/rad on rotations)."),
+      sdk::Field("root_kd", &S::root_kd, "N*s/m", {0.0, 1e9},
+                 "Root tracking damping (N*s/m on translations, N*m*s/rad on rotations)."));
 }
 
 PdController::PdController(const PdSettings& settings, sdk::Host& host)
@@ -32,7 +93,8 @@ PdController::PdController(const PdSettings& settings, sdk::Host& host)
       kp_(settings.kp),
       kd_(settings.kd),
       kp_list_(settings.kp_list),
-      kd_list_(settings.kd_list) {
+      kd_list_(settings.kd_list),
+      settings_(settings) {
   sdk::Object* object = host.Lookup(target_);
   sdk::CharacterAbility* character = object ? object->As<sdk::CharacterAbility>() : nullptr;
   if (!character) {
@@ -58,8 +120,77 @@ PdController::PdController(const PdSettings& settings, sdk::Host& host)
   }
   initial_target_ = given;
   unactuated_ = model_->UnactuatedVelocities();
+  for (size_t i = 0; i < nv; ++i) {
+    if (unactuated_[i]) root_velocities_.push_back(static_cast<int>(i));
+  }
   error_.assign(nv, 0.0);
+  v_target_.assign(nv, 0.0);
   ComputeGains();
+  if (!settings.motion.empty()) {
+    auto motion = LoadTargetMotion(settings, *model_);
+    if (!motion.ok()) throw sdk::Error(motion.status().message());
+    UseMotion(std::move(motion).value());
+  }
+}
+
+PdController::PdController(const PdSettings& settings, sdk::Host& host, sdk::Motion motion)
+    : PdController(
+          [&] {
+            PdSettings s = settings;
+            s.motion.clear();
+            return s;
+          }(),
+          host) {
+  settings_.motion = settings.motion;
+  UseMotion(std::move(motion));
+}
+
+void PdController::UseMotion(sdk::Motion motion) {
+  if (!motion.model || motion.frame_count() == 0) {
+    throw sdk::Error("parameter 'motion' = '" + settings_.motion + "' has no frames");
+  }
+  const std::string mismatch = FirstMismatch(*motion.model, *model_);
+  if (!mismatch.empty()) {
+    throw sdk::Error("parameter 'motion' = '" + settings_.motion + "' does not fit character '" +
+                     target_.name + "' (model '" + model_->name + "') that PD controller '" +
+                     (host_ ? host_->Name() : std::string("pd")) + "' drives: " + mismatch +
+                     "\nhint: a character loaded from the same BVH file has its Euler joints, "
+                     "and 'motion_scale' must be the scale it was built at");
+  }
+  motion_ = std::move(motion);
+  motion_v_ = sdk::Velocities(motion_);
+}
+
+bool PdController::MotionTarget(double t, double* out_q, double* out_v) const {
+  const size_t n = motion_.frame_count();
+  if (n == 0) return false;
+  const size_t nv = static_cast<size_t>(model_->nv);
+  // in frames, snapped to a whole frame within 1e-9 (world time is a multiple of dt)
+  double f = t * motion_.fps;
+  const double whole = std::round(f);
+  if (std::abs(f - whole) <= 1e-9 * std::max(1.0, std::abs(f))) f = whole;
+  const double last = static_cast<double>(n - 1);
+  bool outside = false;
+  if (settings_.motion_end == PdMotionEnd::kLoop && last > 0.0) {
+    f -= std::floor(f / last) * last;
+    if (f >= last) f -= last;
+    f = std::max(f, 0.0);
+  } else {
+    outside = f < 0.0 || f > last;
+    f = std::clamp(f, 0.0, last);
+  }
+  motion_.Sample(f / motion_.fps, out_q);
+  if (outside || n == 1) {
+    std::fill(out_v, out_v + nv, 0.0);
+    return true;
+  }
+  // the frames' velocities, interpolated linearly between the two frames around f
+  const size_t i0 = std::min(static_cast<size_t>(f), n - 2);
+  const double s = f - static_cast<double>(i0);
+  const double* v0 = motion_v_.data() + i0 * nv;
+  const double* v1 = v0 + nv;
+  for (size_t i = 0; i < nv; ++i) out_v[i] = (1.0 - s) * v0[i] + s * v1[i];
+  return true;
 }
 
 void PdController::ComputeGains() {
@@ -85,6 +216,19 @@ void PdController::ComputeGains() {
     }
     kp_eff_[i] = unactuated_[i] ? 0.0 : kp;
     kd_eff_[i] = unactuated_[i] ? 0.0 : kd;
+  }
+  // the root's tracking gains, under the same bound
+  root_kp_eff_.clear();
+  root_kd_eff_.clear();
+  for (int i : root_velocities_) {
+    double kp = settings_.root_kp, kd = settings_.root_kd;
+    if (dt > 0.0) {
+      const double I = inertia[i];
+      kp = std::min(kp, sdk::StableStiffness(I, dt));
+      kd = std::min(kd, sdk::StableDamping(I, dt));
+    }
+    root_kp_eff_.push_back(kp);
+    root_kd_eff_.push_back(kd);
   }
   if (clamped > 0 && host_) {
     // lowering the defaults is routine (light distal joints); lowering gains the scene gave is
@@ -119,6 +263,20 @@ sdk::Status PdController::Prepare(sdk::PrepareContext& scene) {
   auto index = scene.IndexOf(target_);
   if (!index.ok()) return index.status();
   target_index_ = index.value();
+  if (settings_.root == PdRoot::kTrack) {
+    auto root = scene.BindCommand(target_, "root_force");
+    if (!root.ok()) {
+      return sdk::Status::Error("parameter 'root' = 'track' needs a 'root_force' slot on '" +
+                                target_.name + "': " + root.status().message());
+    }
+    root_binding_ = root.value();
+    if (root_binding_.size != static_cast<int32_t>(root_velocities_.size())) {
+      return sdk::Status::Error("parameter 'root' = 'track': the 'root_force' slot of '" +
+                                target_.name + "' has " + std::to_string(root_binding_.size) +
+                                " values; its model has " +
+                                std::to_string(root_velocities_.size()) + " root velocities");
+    }
+  }
   return sdk::Status::Ok();
 }
 
@@ -126,7 +284,11 @@ void PdController::Compute(const sdk::StepContext& ctx, sdk::StateView state,
                            sdk::CommandView commands) {
   const sdk::ConstStateView body = ctx.world->StateOf(target_index_);
   const size_t nq = static_cast<size_t>(model_->nq);
-  if (state.aux[nq] == 0.0) {
+  if (MotionTarget(ctx.time, state.aux.data(), v_target_.data())) {
+    // the motion's pose at the start of this step is the target (kept in the state, so the
+    // probe 'target' shows it)
+    state.aux[nq] = 1.0;
+  } else if (state.aux[nq] == 0.0) {
     // hold the pose the character starts in (after any set_q before the run)
     std::copy(body.q.begin(), body.q.end(), state.aux.begin());
     state.aux[nq] = 1.0;
@@ -134,7 +296,14 @@ void PdController::Compute(const sdk::StepContext& ctx, sdk::StateView state,
   std::span<double> tau = commands[binding_];
   model_->Difference(body.q.data(), state.aux.data(), 1.0, error_.data());
   for (size_t i = 0; i < error_.size(); ++i) {
-    tau[i] += kp_eff_[i] * error_[i] - kd_eff_[i] * body.v[i];
+    tau[i] += kp_eff_[i] * error_[i] + kd_eff_[i] * (v_target_[i] - body.v[i]);
+  }
+  if (root_binding_.bound()) {
+    std::span<double> force = commands[root_binding_];
+    for (size_t k = 0; k < root_velocities_.size(); ++k) {
+      const size_t i = static_cast<size_t>(root_velocities_[k]);
+      force[k] += root_kp_eff_[k] * error_[i] + root_kd_eff_[k] * (v_target_[i] - body.v[i]);
+    }
   }
 }
 
@@ -156,7 +325,9 @@ void PdController::DescribeInterface(sdk::Interface& out) {
                         },
                         false});
   const sdk::CharacterModel* m = model_;
-  out.actions.push_back({"set_target", "Sets the target coordinates q* (nq values).",
+  out.actions.push_back({"set_target",
+                         "Sets the target coordinates q* (nq values); with a motion, the next "
+                         "step's motion pose replaces them.",
                          [m](sdk::StateView s, std::span<const double> a) {
                            if (a.size() != static_cast<size_t>(m->nq)) {
                              return sdk::Status::Error("set_target of a PD controller on '" + m->name +
