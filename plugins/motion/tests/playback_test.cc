@@ -160,6 +160,7 @@ TEST(Playback, TheOffsetMovesEveryBodyByExactlyThatTranslation) {
   const size_t bodies = motion.model->bodies.size();
   const std::vector<Eigen::Vector3d> expected = sdk::BodyPositions(motion);
   PlaybackSettings settings;
+  settings.end = PlaybackEnd::kHold;  // (a loop shows frame 0 at the last frame's time)
   settings.offset = {1.5, -0.75, 0.25};
   const Eigen::Vector3d offset(1.5, -0.75, 0.25);
   const double dt = 1.0 / motion.fps;
@@ -313,7 +314,9 @@ TEST(Playback, TheContactProbeFollowsTheHeightAndSpeedThresholds) {
             << "contact " << c << " at " << h << " m, " << speed << " m/s";
         touching += expected ? 1 : 0;
       }
-      if (speed < 0.2 && lift < 0.04) EXPECT_GT(touching, 0);
+      if (speed < 0.2 && lift < 0.04) {
+        EXPECT_GT(touching, 0);
+      }
     }
   }
 }
