@@ -71,6 +71,9 @@ MujocoCharacter::MujocoCharacter(sdk::CharacterModel model, CharacterSettings se
     throw sdk::Error("character '" + model_.name + "': MuJoCo could not allocate its data");
   dt_ = settings_.dt;
   unactuated_ = model_.UnactuatedVelocities();
+  for (int i = 0; i < model_.nv; ++i) {
+    if (unactuated_[static_cast<size_t>(i)]) root_velocities_.push_back(i);
+  }
 
   // the initial state: given, or neutral and at rest
   q0_ = settings_.q0;
@@ -146,8 +149,16 @@ void MujocoCharacter::InitState(sdk::StateView state) const {
 }
 
 std::vector<sdk::CommandSlot> MujocoCharacter::CommandSlots() const {
-  return {{"torque", model_.nv, true, 0.0,
-           "Joint torques (N·m / N), one per velocity; root velocities are ignored."}};
+  std::vector<sdk::CommandSlot> slots = {
+      {"torque", model_.nv, true, 0.0,
+       "Joint torques (N·m / N), one per velocity; root velocities are ignored."}};
+  if (!root_velocities_.empty()) {
+    slots.push_back({"root_force", static_cast<int32_t>(root_velocities_.size()), true, 0.0,
+                     "Generalised forces on the root's velocities (a free root: world force in "
+                     "N, then body-frame torque in N·m): a hand of god for tracking, not a joint "
+                     "torque."});
+  }
+  return slots;
 }
 
 void MujocoCharacter::DescribeInterface(sdk::Interface& out) {
@@ -177,6 +188,13 @@ void MujocoCharacter::Load(const sdk::StepContext& ctx, sdk::ConstStateView stat
     const int dof = mj_.dof_of_v[i];
     d->qvel[dof] = state.v[i];
     d->qfrc_applied[dof] = (unactuated_[i] || i >= commands.size()) ? 0.0 : commands[i];
+  }
+  // the 'root_force' slot follows 'torque'
+  const size_t nv = mj_.dof_of_v.size(), roots = root_velocities_.size();
+  if (roots > 0 && commands.size() >= nv + roots) {
+    for (size_t k = 0; k < roots; ++k) {
+      d->qfrc_applied[mj_.dof_of_v[static_cast<size_t>(root_velocities_[k])]] = commands[nv + k];
+    }
   }
   // the warm start is state (aux), everything else mj_forward recomputes
   if (state.aux.size() == static_cast<size_t>(m->nv)) {

@@ -103,6 +103,7 @@ class MujocoCharacter : public sdk::Simulator, public sdk::CharacterAbility {
   MujocoModel mj_;
   std::unique_ptr<mjData, DataDeleter> data_;
   std::vector<bool> unactuated_;
+  std::vector<int> root_velocities_;  // the unactuated ones, in order: the 'root_force' slot
   std::vector<double> q0_, v0_;
   double dt_ = 0.0;  // the world step the model's timestep was set for
 };

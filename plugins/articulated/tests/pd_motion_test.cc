@@ -5,7 +5,7 @@
 // held on the motion by root = track stays within a measured joint-angle and body-position
 // error; a motion of another skeleton is refused naming the controller, the character and the
 // first coordinate that differs; root = track on a character without a root_force slot is
-// refused at prepare.
+// refused at prepare; the root_force slot pushes a free root by Newton's second law.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -311,6 +311,28 @@ TEST(PdMotion, RootTrackingNeedsARootForceSlot) {
   ASSERT_EQ(human.CommandSlots().size(), 2u);
   EXPECT_EQ(human.CommandSlots()[1].name, "root_force");
   EXPECT_EQ(human.CommandSlots()[1].size, 6);
+
+  // the slot after 'torque' pushes the free root: Newton's second law on the whole body's
+  // linear momentum, F·t (no gravity, no contact); to O(dt), since the force at the root's
+  // origin also turns the body and the step takes the momentum at the old pose
+  const sdk::CharacterModel& m = human.Model();
+  std::vector<double> hq(static_cast<size_t>(m.nq)), hv(static_cast<size_t>(m.nv)),
+      haux(static_cast<size_t>(human.Layout().naux)), ha(static_cast<size_t>(m.nv));
+  human.InitState({hq, hv, haux});
+  std::vector<double> commands(static_cast<size_t>(m.nv) + 6, 0.0);
+  commands[static_cast<size_t>(m.nv) + 0] = 2.0;
+  commands[static_cast<size_t>(m.nv) + 1] = -1.0;
+  sdk::StepContext ctx;
+  ctx.gravity = glm::dvec3(0.0);
+  for (int k = 0; k < 100; ++k) {
+    human.Accelerations(ctx, {hq, hv, haux}, commands, ha);
+    for (size_t i = 0; i < hv.size(); ++i) hv[i] += 1e-3 * ha[i];
+    human.Integrate(hq, hv, 1e-3);
+  }
+  const sdk::MomentumSummary p = sdk::ComputeMomentum(m, hq.data(), hv.data());
+  EXPECT_NEAR(p.linear.x(), 2.0 * 0.1, 1e-4);
+  EXPECT_NEAR(p.linear.y(), -1.0 * 0.1, 1e-4);
+  EXPECT_NEAR(p.linear.z(), 0.0, 1e-4);
 }
 
 }  // namespace

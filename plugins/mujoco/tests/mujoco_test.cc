@@ -538,6 +538,21 @@ TEST(MujocoCharacter, AccelerationsAndTorqueCommand) {
   run.torque[6] = 1.0;  // the ball's first velocity
   run.Step(100);
   EXPECT_GT(std::fabs(run.v[6]), 1e-3);
+
+  // the 'root_force' slot after 'torque' pushes the free root: Newton's second law on the
+  // linear momentum, F·t (no gravity, no contact, the joint torque off; to O(dt) as the force
+  // at the root's origin also turns the body)
+  MujocoCharacter sim3(fb, Settings(1e-3, Vector3d::Zero()));
+  Stepper push(sim3);
+  push.ctx.gravity = glm::dvec3(0.0);
+  push.torque.assign(static_cast<size_t>(fb.nv) + 6, 0.0);
+  push.torque[static_cast<size_t>(fb.nv) + 0] = 2.0;
+  push.torque[static_cast<size_t>(fb.nv) + 2] = -1.0;
+  push.Step(100);
+  const sdk::MomentumSummary pushed = sdk::ComputeMomentum(fb, push.q.data(), push.v.data());
+  EXPECT_NEAR(pushed.linear.x(), 2.0 * 0.1, 1e-4);
+  EXPECT_NEAR(pushed.linear.z(), -1.0 * 0.1, 1e-4);
+  EXPECT_NEAR(pushed.linear.y(), 0.0, 1e-4);
 }
 
 TEST(MujocoCharacter, JointLimitsHold) {
@@ -624,10 +639,14 @@ TEST(MujocoCharacter, InterfaceAndSlots) {
   EXPECT_EQ(l.nv, model.nv);
   EXPECT_EQ(l.naux, model.nv);
   const auto slots = sim.CommandSlots();
-  ASSERT_EQ(slots.size(), 1u);
+  ASSERT_EQ(slots.size(), 2u);
   EXPECT_EQ(slots[0].name, "torque");
   EXPECT_EQ(slots[0].size, model.nv);
   EXPECT_TRUE(slots[0].additive);
+  // the free root's hand of god for tracking (choreo.articulated.pd root = track)
+  EXPECT_EQ(slots[1].name, "root_force");
+  EXPECT_EQ(slots[1].size, 6);
+  EXPECT_TRUE(slots[1].additive);
   EXPECT_EQ(&sim.As<sdk::CharacterAbility>()->Model(), &sim.Model());
   Stepper run(sim);
   std::vector<glm::dvec3> pos;
