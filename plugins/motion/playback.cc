@@ -97,8 +97,8 @@ std::string CoordinateMismatch(const sdk::CharacterModel& a, std::string_view a_
   }
   if (!counts.empty()) {
     const bool a_longer = na.size() > nb.size();
-    return "coordinate " + std::to_string(n) + " ('" + (a_longer ? na[n] : nb[n]) + "') is only in " +
-           std::string(a_longer ? a_name : b_name) + counts;
+    return "coordinate " + std::to_string(n) + " ('" + (a_longer ? na[n] : nb[n]) +
+           "') is only in " + std::string(a_longer ? a_name : b_name) + counts;
   }
   return "";
 }
@@ -171,8 +171,8 @@ Playback::Playback(sdk::Motion motion, const PlaybackSettings& settings, double 
       fixed_moved = true;
     }
   }
-  model_ = fixed_moved ? std::make_shared<const sdk::CharacterModel>(std::move(moved))
-                       : motion_.model;
+  model_ =
+      fixed_moved ? std::make_shared<const sdk::CharacterModel>(std::move(moved)) : motion_.model;
   // the bodies of 'selected_positions'
   std::string_view list(settings.bodies);
   while (!list.empty()) {
@@ -200,7 +200,8 @@ double Playback::FramePosition(double t, double* out_cycle) const {
   double f = (settings_.start + settings_.speed * t) * motion_.fps;
   const double whole = std::round(f);
   if (std::abs(f - whole) <= 1e-9 * std::max(1.0, std::abs(f))) f = whole;
-  const double last = motion_.frame_count() > 1 ? static_cast<double>(motion_.frame_count() - 1) : 0.0;
+  const double last =
+      motion_.frame_count() > 1 ? static_cast<double>(motion_.frame_count() - 1) : 0.0;
   double cycle = 0.0;
   if (settings_.end == PlaybackEnd::kLoop && last > 0.0) {
     cycle = std::floor(f / last);
@@ -232,7 +233,9 @@ void Playback::MotionPose(double t, double* out_q) const {
   ApplyOffset(out_q);
 }
 
-sdk::StateLayout Playback::Layout() const { return {model_->nq, model_->nv, kAuxPose + model_->nq}; }
+sdk::StateLayout Playback::Layout() const {
+  return {model_->nq, model_->nv, kAuxPose + model_->nq};
+}
 
 void Playback::InitState(sdk::StateView state) const {
   MotionPose(0.0, state.q.data());

@@ -27,15 +27,15 @@ enum class PlaybackEnd : int {
 /// The parameters of choreo.motion.playback (Fields() names, bounds and docs; defaults are the
 /// initialisers).
 struct PlaybackSettings {
-  std::string motion;  ///< a BVH file ("" = no motion: the model's neutral pose)
-  std::string model;   ///< the character shown ("" = the motion's own skeleton, else "human")
+  std::string motion;   ///< a BVH file ("" = no motion: the model's neutral pose)
+  std::string model;    ///< the character shown ("" = the motion's own skeleton, else "human")
   double scale = 0.01;  ///< metres per file unit of the BVH file
   bool y_up = true;     ///< the BVH file is Y-up (turned into the Z-up world)
   PlaybackEnd end = PlaybackEnd::kLoop;
-  double speed = 1.0;   ///< motion seconds per world second
-  double start = 0.0;   ///< s, the motion time shown at world time 0
-  glm::dvec3 offset{0.0};  ///< m, world translation of everything shown
-  std::string bodies;      ///< comma-separated body names of the probe 'selected_positions'
+  double speed = 1.0;            ///< motion seconds per world second
+  double start = 0.0;            ///< s, the motion time shown at world time 0
+  glm::dvec3 offset{0.0};        ///< m, world translation of everything shown
+  std::string bodies;            ///< comma-separated body names of the probe 'selected_positions'
   double contact_height = 0.04;  ///< m above a contact sphere's radius that still counts
   double contact_speed = 0.2;    ///< m/s, the fastest a point in contact may move
   glm::dvec3 color{0.35, 0.55, 0.85};  ///< drawing colour, RGB in [0, 1]
@@ -103,7 +103,8 @@ class Playback final : public sdk::Simulator, public sdk::CharacterAbility {
   double FramePosition(double t, double* out_cycle) const;
 
   sdk::Motion motion_;
-  std::shared_ptr<const sdk::CharacterModel> model_;  // the motion's, or a copy with fixed roots moved
+  std::shared_ptr<const sdk::CharacterModel>
+      model_;  // the motion's, or a copy with fixed roots moved
   PlaybackSettings settings_;
   std::string description_;  // "playback of FILE" for messages
   double dt_ = 0.0;
@@ -114,7 +115,8 @@ class Playback final : public sdk::Simulator, public sdk::CharacterAbility {
     Eigen::Vector3d shift = Eigen::Vector3d::Zero();
   };
   std::vector<RootShift> root_shifts_;
-  mutable std::vector<double> pose_;  // scratch (nq); a simulator is stepped by one thread at a time
+  mutable std::vector<double>
+      pose_;  // scratch (nq); a simulator is stepped by one thread at a time
 };
 
 }  // namespace choreo::motion

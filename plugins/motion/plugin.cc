@@ -1,6 +1,7 @@
 // ABI glue of choreo.motion: the kinematic playback character. Its parameters are
 // PlaybackSettings (playback.h).
 #include "choreo/sdk/plugin.h"
+
 #include "playback.h"
 
 using namespace choreo;

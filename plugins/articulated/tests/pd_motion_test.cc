@@ -23,7 +23,7 @@ namespace choreo::articulated {
 namespace {
 
 constexpr double kCmuUnit = 0.056444;  // m per unit of the CMU conversion
-constexpr double kArmature = 0.02;  // kg·m², see TracksTheCmuWalk...
+constexpr double kArmature = 0.02;     // kg·m², see TracksTheCmuWalk...
 // measured when written (3 s, dt = 1e-3, default gains): joint RMS 0.044 rad, body error mean
 // 0.0185 m, worst 0.23 m (a hand swinging loose: its clamped gains are soft); the bounds are
 // about 1.5 times those
@@ -121,8 +121,9 @@ struct Tracking {
     ctx.world = &scene;
     std::fill(commands.begin(), commands.end(), 0.0);  // additive slots start each step at zero
     const std::span<double> all(commands);
-    const sdk::BoundCommand bound[2] = {{all.subspan(0, static_cast<size_t>(nv)), "torque", "body"},
-                                        {all.subspan(static_cast<size_t>(nv)), "root_force", "body"}};
+    const sdk::BoundCommand bound[2] = {
+        {all.subspan(0, static_cast<size_t>(nv)), "torque", "body"},
+        {all.subspan(static_cast<size_t>(nv)), "root_force", "body"}};
     pd.Compute(ctx, {{}, {}, pd_aux}, sdk::CommandView({bound, roots > 0 ? 2u : 1u}));
     body.Accelerations(ctx, {q, v, aux}, commands, a);
     for (int i = 0; i < nv; ++i) v[static_cast<size_t>(i)] += dt * a[static_cast<size_t>(i)];
@@ -233,8 +234,8 @@ TEST(PdMotion, TracksTheCmuWalkWithTheRootHeldOnTheMotionWithinTheMeasuredError)
   std::copy(velocities.begin(), velocities.begin() + model.nv, run.v.begin());
 
   const std::vector<bool> unactuated = model.UnactuatedVelocities();
-  std::vector<double> target(static_cast<size_t>(model.nq)), target_v(static_cast<size_t>(model.nv)),
-      error(static_cast<size_t>(model.nv));
+  std::vector<double> target(static_cast<size_t>(model.nq)),
+      target_v(static_cast<size_t>(model.nv)), error(static_cast<size_t>(model.nv));
   sdk::Kinematics<double> kin, kin_target;
   double sum_sq = 0.0, worst_joint = 0.0, worst_body = 0.0, sum_body = 0.0;
   int64_t joint_samples = 0, body_samples = 0;
@@ -260,9 +261,10 @@ TEST(PdMotion, TracksTheCmuWalkWithTheRootHeldOnTheMotionWithinTheMeasuredError)
   }
   const double rms = std::sqrt(sum_sq / static_cast<double>(joint_samples));
   const double mean_body = sum_body / static_cast<double>(body_samples);
-  std::printf("pd tracking of cmu_131_02 for %.1f s (root tracked, %d velocities): joint RMS "
-              "%.4f rad, worst joint %.4f rad; body error mean %.4f m, worst %.4f m\n",
-              kSeconds, model.nv, rms, worst_joint, mean_body, worst_body);
+  std::printf(
+      "pd tracking of cmu_131_02 for %.1f s (root tracked, %d velocities): joint RMS "
+      "%.4f rad, worst joint %.4f rad; body error mean %.4f m, worst %.4f m\n",
+      kSeconds, model.nv, rms, worst_joint, mean_body, worst_body);
   EXPECT_LT(rms, kCmuJointRmsBound);
   EXPECT_LT(mean_body, kCmuBodyMeanBound);
   EXPECT_LT(worst_body, kCmuBodyWorstBound);

@@ -144,11 +144,13 @@ TEST(Playback, ReproducesTheCmuWalksBodyPositionsAtEveryFrameTime) {
       worst = std::max(worst, BodyError(expected, bodies, k, player));
       // the velocity is the manifold difference of the last two poses
       motion.model->Difference(before.data(), player.q.data(), dt, v.data());
-      for (size_t i = 0; i < v.size(); ++i) worst_v = std::max(worst_v, std::abs(v[i] - player.v[i]));
+      for (size_t i = 0; i < v.size(); ++i)
+        worst_v = std::max(worst_v, std::abs(v[i] - player.v[i]));
     }
-    std::printf("playback of cmu_131_02, %d step(s) per frame: worst body error %.3g m, "
-                "velocity %.3g\n",
-                per_frame, worst, worst_v);
+    std::printf(
+        "playback of cmu_131_02, %d step(s) per frame: worst body error %.3g m, "
+        "velocity %.3g\n",
+        per_frame, worst, worst_v);
     EXPECT_LE(worst, 1e-12);
     EXPECT_EQ(worst_v, 0.0);
   }
@@ -342,7 +344,8 @@ TEST(Playback, AMotionThatDoesNotFitTheNamedModelIsRefusedNamingBoth) {
   auto motion = LoadPlaybackMotion(settings, host);
   ASSERT_FALSE(motion.ok());
   const std::string& m = motion.status().message();
-  EXPECT_NE(m.find("parameter 'model' = 'human' does not fit parameter 'motion'"), std::string::npos)
+  EXPECT_NE(m.find("parameter 'model' = 'human' does not fit parameter 'motion'"),
+            std::string::npos)
       << m;
   EXPECT_NE(m.find("walk_small.bvh"), std::string::npos) << m;
   EXPECT_NE(m.find("coordinate 0"), std::string::npos) << m;
