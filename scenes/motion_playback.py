@@ -7,9 +7,9 @@ is the motion's at the world time, the velocity the difference of successive pos
     choreo view scenes/motion_playback.py
     choreo run scenes/motion_playback.py -- path/to/other.bvh 0.01
 
-The capture is found at ../shared/data/mocap/cmu_131_02.bvh beside the repository, or where the
-environment variable CHOREO_MOCAP points, or at the path given as the scene's first argument (a
-second argument gives the file's scale, metres per unit; the CMU conversion's is 0.056444).
+The capture is data/mocap/cmu_131_02.bvh in the repository; another BVH file can be given as the
+scene's first argument, its scale (metres per file unit) as the second (the CMU conversion's is
+0.056444).
 Prints, per contact point on the feet, the share of the frames in which the contact probe
 (height below 4 cm, speed below 0.2 m/s) finds it planted.
 """
@@ -23,12 +23,12 @@ import choreo
 
 CMU_UNIT = 0.056444  # m per unit of the CMU conversion
 here = os.path.dirname(os.path.abspath(__file__))
-default = os.path.join(here, "..", "..", "shared", "data", "mocap", "cmu_131_02.bvh")
-path = sys.argv[1] if len(sys.argv) > 1 else os.environ.get("CHOREO_MOCAP", default)
+path = sys.argv[1] if len(sys.argv) > 1 else os.path.join(here, "..", "data", "mocap",
+                                                           "cmu_131_02.bvh")
 scale = float(sys.argv[2]) if len(sys.argv) > 2 else CMU_UNIT
 if not os.path.exists(path):
-    raise SystemExit(f"motion_playback.py: no capture at '{os.path.normpath(path)}'; pass a BVH "
-                     "path as the scene's argument or set CHOREO_MOCAP")
+    raise SystemExit(f"motion_playback.py: no motion file at '{os.path.normpath(path)}'; pass a "
+                     "BVH path as the scene's first argument")
 
 world = choreo.World(dt=1.0 / 120.0)
 captured = world.add("choreo.motion.playback", name="captured", motion=path, scale=scale,

@@ -11,7 +11,6 @@
 #include <cmath>
 #include <complex>
 #include <cstdlib>
-#include <fstream>
 #include <string>
 #include <vector>
 
@@ -29,10 +28,7 @@ constexpr double kArmature = 0.02;     // kg·m², see TracksTheCmuWalk...
 // about 1.5 times those
 constexpr double kCmuJointRmsBound = 0.07, kCmuBodyMeanBound = 0.03, kCmuBodyWorstBound = 0.35;
 
-std::string SharedData(const std::string& name) {
-  const char* env = std::getenv("CHOREO_SHARED_DATA");
-  return std::string(env && *env ? env : CHOREO_SHARED_DATA_DIR) + "/" + name;
-}
+std::string CmuPath() { return std::string(CHOREO_DATA_DIR) + "/mocap/cmu_131_02.bvh"; }
 
 class TestHost final : public sdk::Host {
  public:
@@ -195,8 +191,7 @@ TEST(PdMotion, AHingeAlongASineSettlesIntoTheForcedOscillatorsTrackingError) {
 }
 
 TEST(PdMotion, TracksTheCmuWalkWithTheRootHeldOnTheMotionWithinTheMeasuredError) {
-  const std::string path = SharedData("mocap/cmu_131_02.bvh");
-  if (!std::ifstream(path).good()) GTEST_SKIP() << "no capture at " << path;
+  const std::string path = CmuPath();
   sdk::MotionReadOptions options;
   options.scale = kCmuUnit;
   auto read = sdk::ReadMotion(path, options);

@@ -12,7 +12,6 @@
 
 #include <cmath>
 #include <cstdlib>
-#include <fstream>
 #include <limits>
 #include <string>
 #include <vector>
@@ -22,14 +21,10 @@ namespace {
 
 constexpr double kCmuUnit = 0.056444;  // m per unit of the CMU conversion
 
-std::string SharedData(const std::string& name) {
-  const char* env = std::getenv("CHOREO_SHARED_DATA");
-  return std::string(env && *env ? env : CHOREO_SHARED_DATA_DIR) + "/" + name;
-}
+std::string CmuPath() { return std::string(CHOREO_DATA_DIR) + "/mocap/cmu_131_02.bvh"; }
 std::string TestData(const std::string& name) {
   return std::string(CHOREO_TEST_DATA_DIR) + "/" + name;
 }
-bool Exists(const std::string& path) { return std::ifstream(path).good(); }
 
 class TestHost final : public sdk::Host {
  public:
@@ -120,8 +115,7 @@ sdk::Motion ReadOrSkip(const std::string& path, double scale) {
 }
 
 TEST(Playback, ReproducesTheCmuWalksBodyPositionsAtEveryFrameTime) {
-  const std::string path = SharedData("mocap/cmu_131_02.bvh");
-  if (!Exists(path)) GTEST_SKIP() << "no capture at " << path << " (set CHOREO_SHARED_DATA)";
+  const std::string path = CmuPath();
   const sdk::Motion motion = ReadOrSkip(path, kCmuUnit);
   ASSERT_EQ(motion.frame_count(), 1247u);
   const size_t bodies = motion.model->bodies.size();
