@@ -206,7 +206,11 @@ TEST(PdMotion, TracksTheCmuWalkWithTheRootHeldOnTheMotionWithinTheMeasuredError)
   // is unstable at any step even under the PD's per-joint clamp kp <= I/(4 dt^2) (measured: NaN
   // within 0.1 s at dt = 1e-3, 2e-4 and 1e-4). A rotor inertia (armature) of 0.02 kg*m^2 on
   // every joint stands in for the segment inertias those bodies lack (it still blows up at
-  // 0.003); de Leva bodies for the skeleton (issue item 4) should make it unnecessary.
+  // 0.003); de Leva bodies for the skeleton (issue item 4) should make it unnecessary. The
+  // character choreo.articulated.character builds from a .bvh file is worse off: its Euler joints
+  // (a middle angle of 70-76 degrees in tests/data/bvh/walk_small.bvh) make the mass matrix
+  // nearly singular, and the PD blew up within 0.01 s along that walk at every gain tried (kp 1
+  // to 500, dt 1e-3 to 1e-4, both engines), so the tracking test uses quaternion joints.
   sdk::CharacterModel model = *motion.model;
   for (sdk::Body& b : model.bodies) b.joint.armature = kArmature;
   ArticulatedCharacter character(model, ContactSettings{false});
