@@ -32,7 +32,7 @@ if not os.path.exists(path):
 
 world = choreo.World(dt=1.0 / 120.0)
 captured = world.add("choreo.motion.playback", name="captured", motion=path, scale=scale,
-                     bodies="LeftFoot, RightFoot, LeftToe, RightToe")
+                     bodies="LeftAnkle, RightAnkle, LeftToe, RightToe")
 slow = world.add("choreo.motion.playback", name="half_speed", motion=path, scale=scale,
                  speed=0.5, offset=(1.0, 0.0, 0.0), color=(0.85, 0.45, 0.3))
 world.camera(eye=(5.0, -4.0, 2.0), target=(0.5, 0.0, 0.9))
