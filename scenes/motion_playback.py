@@ -35,7 +35,7 @@ captured = world.add("choreo.motion.playback", name="captured", motion=path, sca
                      bodies="LeftAnkle, RightAnkle, LeftToe, RightToe")
 slow = world.add("choreo.motion.playback", name="half_speed", motion=path, scale=scale,
                  speed=0.5, offset=(1.0, 0.0, 0.0), color=(0.85, 0.45, 0.3))
-world.camera(eye=(5.0, -4.0, 2.0), target=(0.5, 0.0, 0.9))
+world.camera(eye=(3.5, -5.0, 1.8), target=(0.7, 0.3, 0.8))  # they walk towards -y
 
 # one pass of the capture: 1247 frames at 120 Hz
 frames = 1246
