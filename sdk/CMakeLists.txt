@@ -7,6 +7,7 @@ set(CHOREO_SDK_HEADERS
   include/choreo/sdk/host.h include/choreo/sdk/integrator.h include/choreo/sdk/kinematics.h include/choreo/sdk/manifold.h
   include/choreo/sdk/motion.h
   include/choreo/sdk/motion_filter.h include/choreo/sdk/object.h include/choreo/sdk/params.h
+  include/choreo/sdk/plants.h include/choreo/sdk/walk_generator.h
   include/choreo/sdk/settings.h
   include/choreo/sdk/plugin.h include/choreo/sdk/plugin_abi.h include/choreo/sdk/renderer.h
   include/choreo/sdk/simulator.h include/choreo/sdk/state.h include/choreo/sdk/status.h
@@ -22,6 +23,8 @@ add_library(choreo_sdk SHARED src/sdk.cc
   src/character_interface.cc  # the probes and actions every character simulator shares
   src/dynamics.cc             # double instantiations of dynamics.h
   src/kinematics.cc           # double instantiations of kinematics.h
+  src/plants.cc               # foot-plant detection and ground/flight stages
+  src/walk_generator.cc       # procedural walks with exact plants (digest 003 §8)
   ${CHOREO_SDK_HEADERS})
 add_library(choreo::sdk ALIAS choreo_sdk)
 set_target_properties(choreo_sdk PROPERTIES EXPORT_NAME sdk VERSION ${PROJECT_VERSION}

@@ -7,6 +7,12 @@ target_link_libraries(choreo_bench_kernel PRIVATE choreo::core benchmark::benchm
 # the benchmark loads these from <build>/plugins at run time, so they must be built with it
 add_dependencies(choreo_bench_kernel choreo_particles choreo_integrators choreo_environments)
 
+# motion input and plant detection on the shared CMU capture, and the walk generator
+add_executable(choreo_bench_plants plants_bench.cc)
+target_link_libraries(choreo_bench_plants PRIVATE choreo::sdk benchmark::benchmark choreo_flags)
+target_compile_definitions(choreo_bench_plants PRIVATE
+  CHOREO_SHARED_DATA_DIR="${CHOREO_SHARED_DATA_DIR}")
+
 # the ray tracer against a bare Embree loop over the same scene
 if(TARGET choreo_render_embree)
   add_executable(choreo_bench_render render_bench.cc ${PROJECT_SOURCE_DIR}/plugins/render_embree/tracer.cc)

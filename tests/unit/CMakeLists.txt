@@ -48,10 +48,16 @@ add_executable(choreo_unit_tests
   sdk/kinematics_test.cc
   sdk/manifold_test.cc
   sdk/params_test.cc
-  sdk/settings_test.cc)
+  sdk/plants_test.cc
+  sdk/settings_test.cc
+  sdk/walk_generator_test.cc)
 target_link_libraries(choreo_unit_tests PRIVATE choreo::core choreo_conformance choreo_flags
   GTest::gtest_main GTest::gmock)
 target_include_directories(choreo_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
+# the shared data beside the repository (the CMU capture); $CHOREO_SHARED_DATA overrides it at
+# run time, and the tests that need it skip without it
+target_compile_definitions(choreo_unit_tests PRIVATE
+  CHOREO_SHARED_DATA_DIR="${CHOREO_SHARED_DATA_DIR}")
 # the geometry tests reach the kernel's private backends, compiled in again here
 target_sources(choreo_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/src/shape_queries.cc
   ${PROJECT_SOURCE_DIR}/core/src/geometry_service.cc)
