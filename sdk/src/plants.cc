@@ -27,7 +27,8 @@ std::string Lower(std::string_view s) {
 }
 
 bool EndsWith(const std::string& s, std::string_view suffix) {
-  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+  return s.size() >= suffix.size() &&
+         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 bool StartsWith(const std::string& s, std::string_view prefix) {
   return s.compare(0, prefix.size(), prefix) == 0;
@@ -133,7 +134,9 @@ class ChainKinematics {
     return p_[static_cast<size_t>(body)] + r_[static_cast<size_t>(body)] * local;
   }
   const Eigen::Vector3d& Origin(int body) const { return p_[static_cast<size_t>(body)]; }
-  Eigen::Matrix3d Rotation(int body) const { return r_[static_cast<size_t>(body)].toRotationMatrix(); }
+  Eigen::Matrix3d Rotation(int body) const {
+    return r_[static_cast<size_t>(body)].toRotationMatrix();
+  }
 
  private:
   const CharacterModel& model_;
@@ -198,9 +201,10 @@ std::vector<PlantInterval> Close(std::vector<PlantInterval> in, int gap) {
 }
 
 std::vector<PlantInterval> DropShort(std::vector<PlantInterval> in, int min_frames) {
-  in.erase(std::remove_if(in.begin(), in.end(),
-                          [&](const PlantInterval& r) { return r.second - r.first + 1 < min_frames; }),
-           in.end());
+  in.erase(
+      std::remove_if(in.begin(), in.end(),
+                     [&](const PlantInterval& r) { return r.second - r.first + 1 < min_frames; }),
+      in.end());
   return in;
 }
 
@@ -380,8 +384,8 @@ Result<std::vector<PlantEffector>> PlantEffectors(const CharacterModel& model,
       }
     }
     return Status::Error("plant detection: effector '" + name + "' is not a foot, foot point, " +
-                         "body, End Site or contact point of " + Who(model) + "; allowed: " +
-                         feet_names + "a body (" + BodyList(model) +
+                         "body, End Site or contact point of " + Who(model) +
+                         "; allowed: " + feet_names + "a body (" + BodyList(model) +
                          "), a body's End Site as <body>_end, or contact0 to contact" +
                          std::to_string(model.contacts.empty() ? 0 : model.contacts.size() - 1));
   }
@@ -470,8 +474,7 @@ Result<Plants> DetectPlants(const Motion& motion, const std::vector<PlantEffecto
         }
         on[f] = xf.z() - options.ground_height < options.height && v < options.speed;
       }
-      std::vector<PlantInterval> runs =
-          DropShort(Close(Runs(on), options.hysteresis), min_frames);
+      std::vector<PlantInterval> runs = DropShort(Close(Runs(on), options.hysteresis), min_frames);
       merged.insert(merged.end(), runs.begin(), runs.end());
       out.points[p.name] = std::move(runs);
       ++k;
@@ -513,7 +516,8 @@ Stages DetectStages(const Plants& plants, int min_flight) {
     }
   }
   std::vector<char> ground(static_cast<size_t>(n));
-  for (int f = 0; f < n; ++f) ground[static_cast<size_t>(f)] = out.support[static_cast<size_t>(f)] > 0;
+  for (int f = 0; f < n; ++f)
+    ground[static_cast<size_t>(f)] = out.support[static_cast<size_t>(f)] > 0;
   // short flights between two ground runs become ground
   for (const PlantInterval& r : Runs([&] {
          std::vector<char> flight(ground.size());

@@ -9,6 +9,7 @@
 // warps τ(t) smoothly to a standstill, so it is the forward walk slowed to rest in double support.
 #include "choreo/sdk/walk_generator.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <functional>
@@ -16,8 +17,6 @@
 #include <memory>
 #include <random>
 #include <sstream>
-
-#include <Eigen/Geometry>
 
 #include "choreo/sdk/kinematics.h"
 
@@ -133,11 +132,11 @@ class Path {
 // ---- per-variant parameters ----
 
 struct Gait {
-  double stride = 1.2;        // m each foot advances per cycle
-  double cycle = 1.0;         // s
+  double stride = 1.2;  // m each foot advances per cycle
+  double cycle = 1.0;   // s
   double duty = 0.6;
-  double half_width = 0.09;   // m, footprint offset from the centreline, along the facing's left
-  double facing = 0.0;        // rad, facing minus path heading
+  double half_width = 0.09;  // m, footprint offset from the centreline, along the facing's left
+  double facing = 0.0;       // rad, facing minus path heading
   double speed() const { return stride / cycle; }
 };
 
@@ -148,7 +147,8 @@ struct TimeWarp {
   double t_a = 0.0, ramp = 0.0, stand = 1.0, tau_stop = 0.0;
   double operator()(double t) const {
     if (!active || t <= t_a) return t;
-    if (t <= t_a + ramp) return t_a + ramp * (((t - t_a) / ramp) - SmoothIntegral((t - t_a) / ramp));
+    if (t <= t_a + ramp)
+      return t_a + ramp * (((t - t_a) / ramp) - SmoothIntegral((t - t_a) / ramp));
     const double t_go = t_a + ramp + stand;
     if (t <= t_go) return tau_stop;
     if (t <= t_go + ramp) return tau_stop + ramp * SmoothIntegral((t - t_go) / ramp);
@@ -159,7 +159,7 @@ struct TimeWarp {
 // ---- the pose of one frame ----
 
 struct FootState {
-  Vec3 ankle;       // file frame
+  Vec3 ankle;  // file frame
   double yaw = 0.0;
   double pitch = 0.0;  // toe down > 0
   double toe_bend = 0.0;
@@ -178,9 +178,7 @@ class Walker {
   Walker(const Gait& gait, const Path& path, bool heel_rise)
       : gait_(gait), path_(path), heel_rise_(heel_rise) {}
 
-  double StanceStart(int side, int k) const {
-    return k * gait_.cycle + side * 0.5 * gait_.cycle;
-  }
+  double StanceStart(int side, int k) const { return k * gait_.cycle + side * 0.5 * gait_.cycle; }
   double StanceLength() const { return gait_.duty * gait_.cycle; }
 
   FootprintPose Footprint(int side, int k) const {
@@ -239,7 +237,8 @@ class Walker {
     f.yaw = a.yaw + s * WrapAngle(b.yaw - a.yaw);
     // toe down early in the swing, toe up before the landing, ±15° at the peaks, flat at both
     // ends and with zero angular velocity there: sin(2πu)(1 − cos 2πu) peaks at 3√3/4
-    const double shape = std::sin(2 * kPi * u) * (1.0 - std::cos(2 * kPi * u)) / (0.75 * std::sqrt(3.0));
+    const double shape =
+        std::sin(2 * kPi * u) * (1.0 - std::cos(2 * kPi * u)) / (0.75 * std::sqrt(3.0));
     f.pitch = a.pitch * (1.0 - s) + kSwingPitch * shape;
     f.toe_bend = a.toe_bend * (1.0 - s);
     f.ankle = a.ankle + s * (b.ankle - a.ankle);
@@ -252,8 +251,8 @@ class Walker {
   static double Clearance(double pitch, double toe_bend) {
     const Mat3 R = Rx(pitch);
     const Vec3 heel = R * kHeel, toe = R * kToeOffset, tip = toe + R * Rx(toe_bend) * kToeTip;
-    return std::max({0.0, -(heel.y() - kHeel.y()), -(toe.y() - kToeOffset.y()),
-                     -(tip.y() - kToeOffset.y())});
+    return std::max(
+        {0.0, -(heel.y() - kHeel.y()), -(toe.y() - kToeOffset.y()), -(tip.y() - kToeOffset.y())});
   }
 
   struct Pelvis {
@@ -267,8 +266,8 @@ class Walker {
     const double tau_mid = 0.5 * StanceLength();  // the left foot's first midstance
     const double step_phase = 2 * kPi * f_step * (tau - tau_mid);
     // speed slowest at each midstance: v (1 − 0.03 cos), integrated
-    const double s =
-        gait_.speed() * tau - gait_.speed() * kSpeedRipple / (2 * kPi * f_step) * std::sin(step_phase);
+    const double s = gait_.speed() * tau -
+                     gait_.speed() * kSpeedRipple / (2 * kPi * f_step) * std::sin(step_phase);
     Pelvis out;
     out.heading = path_.Heading(s) + gait_.facing;
     const double stride_phase = 2 * kPi * (tau - tau_mid) / T;
@@ -386,8 +385,8 @@ std::string_view WalkVariantName(WalkVariant variant) {
 }
 
 std::vector<WalkVariant> WalkVariants() {
-  return {WalkVariant::kForward, WalkVariant::kSidestep, WalkVariant::kBackward,
-          WalkVariant::kStopAndGo, WalkVariant::kWeave,  WalkVariant::kCircle,
+  return {WalkVariant::kForward,   WalkVariant::kSidestep, WalkVariant::kBackward,
+          WalkVariant::kStopAndGo, WalkVariant::kWeave,    WalkVariant::kCircle,
           WalkVariant::kCyclic};
 }
 
@@ -610,11 +609,12 @@ Result<Walk> GenerateWalk(WalkVariant variant, const WalkOptions& options) {
     auto set_rotation = [&](int b, const Mat3& R) {
       const Eigen::Quaterniond r(R);
       const size_t bi = static_cast<size_t>(b);
-      const Vec3 a = hinted[bi] ? QuaternionToEuler(kZxy, r, hint[bi])
-                                : QuaternionToEulerPrincipal(kZxy, r);
+      const Vec3 a =
+          hinted[bi] ? QuaternionToEuler(kZxy, r, hint[bi]) : QuaternionToEulerPrincipal(kZxy, r);
       hint[bi] = a;
       hinted[bi] = true;
-      const int k0 = model.q_index[bi] + (model.bodies[bi].joint.type == JointType::kFreeEuler ? 3 : 0);
+      const int k0 =
+          model.q_index[bi] + (model.bodies[bi].joint.type == JointType::kFreeEuler ? 3 : 0);
       for (int k = 0; k < 3; ++k) q[k0 + k] = a[k];
     };
 

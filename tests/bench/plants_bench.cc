@@ -5,11 +5,11 @@
 //
 // The capture is found at $CHOREO_SHARED_DATA/mocap/cmu_131_02.bvh, else in the shared data
 // folder beside the repository; without it the two capture benchmarks report an error and skip.
+#include <benchmark/benchmark.h>
+
 #include <cstdlib>
 #include <fstream>
 #include <string>
-
-#include <benchmark/benchmark.h>
 
 #include "bench_support.h"
 #include "choreo/sdk/motion.h"
@@ -80,11 +80,20 @@ void BM_GenerateForwardWalk(benchmark::State& state) {
 }  // namespace
 }  // namespace choreo
 
-BENCHMARK(choreo::BM_ReadCmuMotion)->Unit(benchmark::kMillisecond)->MinTime(1.0)
-    ->ComputeStatistics("min", choreo::bench::MinOf)->ComputeStatistics("max", choreo::bench::MaxOf);
-BENCHMARK(choreo::BM_DetectPlantsCmu)->Unit(benchmark::kMicrosecond)->MinTime(1.0)
-    ->ComputeStatistics("min", choreo::bench::MinOf)->ComputeStatistics("max", choreo::bench::MaxOf);
-BENCHMARK(choreo::BM_GenerateForwardWalk)->Unit(benchmark::kMillisecond)->MinTime(1.0)
-    ->ComputeStatistics("min", choreo::bench::MinOf)->ComputeStatistics("max", choreo::bench::MaxOf);
+BENCHMARK(choreo::BM_ReadCmuMotion)
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(1.0)
+    ->ComputeStatistics("min", choreo::bench::MinOf)
+    ->ComputeStatistics("max", choreo::bench::MaxOf);
+BENCHMARK(choreo::BM_DetectPlantsCmu)
+    ->Unit(benchmark::kMicrosecond)
+    ->MinTime(1.0)
+    ->ComputeStatistics("min", choreo::bench::MinOf)
+    ->ComputeStatistics("max", choreo::bench::MaxOf);
+BENCHMARK(choreo::BM_GenerateForwardWalk)
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(1.0)
+    ->ComputeStatistics("min", choreo::bench::MinOf)
+    ->ComputeStatistics("max", choreo::bench::MaxOf);
 
 BENCHMARK_MAIN();

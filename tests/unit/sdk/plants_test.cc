@@ -3,13 +3,13 @@
 // digest 001 §3.3; the feet it finds on each skeleton; bad input.
 #include "choreo/sdk/plants.h"
 
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <string>
-
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
 
 #include "choreo/sdk/bvh.h"
 #include "choreo/sdk/kinematics.h"
@@ -227,7 +227,8 @@ std::vector<PlantInterval> Truth(const Motion& m, const std::vector<std::string>
     }
   }
   const int min_frames = static_cast<int>(std::ceil(0.1 * m.fps - 1e-9));
-  std::erase_if(merged, [&](const PlantInterval& r) { return r.second - r.first + 1 < min_frames; });
+  std::erase_if(merged,
+                [&](const PlantInterval& r) { return r.second - r.first + 1 < min_frames; });
   return merged;
 }
 
@@ -244,7 +245,8 @@ int WorstEnd(const std::vector<PlantInterval>& truth, const std::vector<PlantInt
 
 std::string Show(const std::vector<PlantInterval>& v) {
   std::string s;
-  for (const PlantInterval& r : v) s += "(" + std::to_string(r.first) + "," + std::to_string(r.second) + ") ";
+  for (const PlantInterval& r : v)
+    s += "(" + std::to_string(r.first) + "," + std::to_string(r.second) + ") ";
   return s;
 }
 
@@ -275,6 +277,9 @@ TEST_P(GeneratedWalks, DetectedPlantsMatchTheGroundTruthWithinTwoFrames) {
     const int worst = WorstEnd(truth, found);
     EXPECT_GE(worst, 0) << foot << ": truth " << Show(truth) << "found " << Show(found);
     EXPECT_LE(worst, 2) << foot << ": truth " << Show(truth) << "found " << Show(found);
+    std::printf("  %s %g Hz%s %s: %zu plants, worst end %d frames\n",
+                std::string(WalkVariantName(c.variant)).c_str(), c.fps,
+                c.heel_rise ? " heel rise" : "", foot.c_str(), found.size(), worst);
     if (!c.points) continue;
     for (const std::string point : {"heel", "toe"}) {
       const std::vector<PlantInterval> t = Truth(m, {point + x});
@@ -380,7 +385,8 @@ TEST(PlantDetector, CmuWalkHasAlternatingPlantsOnBothFeet) {
   for (const PlantInterval& r : right) starts.push_back({r.first, 1});
   std::sort(starts.begin(), starts.end());
   int alternations = 0;
-  for (size_t k = 1; k < starts.size(); ++k) alternations += starts[k].second != starts[k - 1].second;
+  for (size_t k = 1; k < starts.size(); ++k)
+    alternations += starts[k].second != starts[k - 1].second;
   EXPECT_GE(alternations, static_cast<int>(starts.size() - 1) / 2);
   ::testing::Test::RecordProperty("alternations", alternations);
   // stages agree with the plants
@@ -388,7 +394,8 @@ TEST(PlantDetector, CmuWalkHasAlternatingPlantsOnBothFeet) {
   for (size_t f = 0; f < s.support.size(); ++f) {
     int n = 0;
     for (const auto* foot : {&left, &right}) {
-      for (const PlantInterval& r : *foot) n += r.first <= static_cast<int>(f) && static_cast<int>(f) <= r.second;
+      for (const PlantInterval& r : *foot)
+        n += r.first <= static_cast<int>(f) && static_cast<int>(f) <= r.second;
     }
     ASSERT_EQ(s.support[f], n) << f;
   }

@@ -2,14 +2,14 @@
 // the pelvis numbers, each variant's geometry, the cyclic clip, the BVH round trip and bad options.
 #include "choreo/sdk/walk_generator.h"
 
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <map>
 #include <string>
-
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
 
 #include "choreo/sdk/kinematics.h"
 
@@ -28,7 +28,8 @@ Walk Generate(WalkVariant v, WalkOptions o = {}) {
 }
 
 // world positions of a body-fixed point over every frame, by the SDK's forward kinematics
-std::vector<Vec3> Track(const Motion& m, const std::string& body, const Vec3& local = Vec3::Zero()) {
+std::vector<Vec3> Track(const Motion& m, const std::string& body,
+                        const Vec3& local = Vec3::Zero()) {
   const int b = m.model->FindBody(body);
   EXPECT_GE(b, 0) << body;
   std::vector<Vec3> out;
@@ -66,13 +67,12 @@ TEST(WalkSkeleton, IsTheDigestsBipedAtItsNeutralPose) {
   auto at = [&](const char* name) { return kin.body[static_cast<size_t>(model.FindBody(name))].p; };
   // standing with straight legs the hips are 0.90 + 0.06 + 0.07 = 1.03 m up; world z is file y
   const Vec3 hips(0.0, 0.0, 1.03);
-  for (const auto& [name, file] : std::map<std::string, Vec3>{
-           {"LeftUpLeg", {0.09, -0.06, 0.0}},
-           {"LeftFoot", {0.09, -0.96, 0.0}},
-           {"RightFoot", {-0.09, -0.96, 0.0}},
-           {"LeftToeBase", {0.09, -1.02, 0.13}},
-           {"Head", {0.0, 0.55, 0.0}},
-           {"LeftHand", {0.71, 0.42, 0.0}}}) {
+  for (const auto& [name, file] : std::map<std::string, Vec3>{{"LeftUpLeg", {0.09, -0.06, 0.0}},
+                                                              {"LeftFoot", {0.09, -0.96, 0.0}},
+                                                              {"RightFoot", {-0.09, -0.96, 0.0}},
+                                                              {"LeftToeBase", {0.09, -1.02, 0.13}},
+                                                              {"Head", {0.0, 0.55, 0.0}},
+                                                              {"LeftHand", {0.71, 0.42, 0.0}}}) {
     // file (x, y, z) → world (x, −z, y) (docs/conventions.md)
     const Vec3 world = hips + Vec3(file.x(), -file.z(), file.y());
     EXPECT_LT((at(name.c_str()) - world).norm(), 1e-12)
@@ -150,8 +150,9 @@ TEST_P(EveryVariant, ReachAndFootprintsHoldOnEveryFrame) {
         EXPECT_EQ(a.kind, "plant");
         EXPECT_EQ(a.note, "ground truth");
         for (int f = a.first; f <= a.last; ++f) {
-          EXPECT_LT(((*track)[static_cast<size_t>(f)] - (*track)[static_cast<size_t>(a.first)]).norm(),
-                    1e-9)
+          EXPECT_LT(
+              ((*track)[static_cast<size_t>(f)] - (*track)[static_cast<size_t>(a.first)]).norm(),
+              1e-9)
               << name << suffix << " frame " << f;
           EXPECT_NEAR((*track)[static_cast<size_t>(f)].z(), height, 1e-9) << name << " " << f;
         }
@@ -174,15 +175,14 @@ TEST_P(EveryVariant, ReachAndFootprintsHoldOnEveryFrame) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Walks, EveryVariant,
-    ::testing::Combine(::testing::ValuesIn(WalkVariants()), ::testing::Values(30.0, 120.0),
-                       ::testing::Bool()),
-    [](const auto& info) {
-      return std::string(WalkVariantName(std::get<0>(info.param))) + "_" +
-             std::to_string(static_cast<int>(std::get<1>(info.param))) + "Hz" +
-             (std::get<2>(info.param) ? "_heel_rise" : "");
-    });
+INSTANTIATE_TEST_SUITE_P(Walks, EveryVariant,
+                         ::testing::Combine(::testing::ValuesIn(WalkVariants()),
+                                            ::testing::Values(30.0, 120.0), ::testing::Bool()),
+                         [](const auto& info) {
+                           return std::string(WalkVariantName(std::get<0>(info.param))) + "_" +
+                                  std::to_string(static_cast<int>(std::get<1>(info.param))) + "Hz" +
+                                  (std::get<2>(info.param) ? "_heel_rise" : "");
+                         });
 
 // ---- the pelvis and the gait of the forward walk (digest 003 §8.1, §8.3) ----
 
@@ -267,7 +267,8 @@ TEST(WalkGenerator, SidestepAlternatesStanceWidthsOf020And055) {
     for (const MotionAnnotation& r : Plants(m, "toe_r")) {
       const int f = std::max(l.first, r.first);
       if (f > std::min(l.last, r.last)) continue;
-      const double width = std::abs(la[static_cast<size_t>(f)].x() - ra[static_cast<size_t>(f)].x());
+      const double width =
+          std::abs(la[static_cast<size_t>(f)].x() - ra[static_cast<size_t>(f)].x());
       if (std::abs(width - 0.20) < 1e-9) ++narrow;
       if (std::abs(width - 0.55) < 1e-9) ++wide;
       EXPECT_TRUE(std::abs(width - 0.20) < 1e-9 || std::abs(width - 0.55) < 1e-9) << width;

@@ -6,12 +6,11 @@
 // toe) into one interval list. Frames with any planted effector are ground, the others flight.
 #pragma once
 
+#include <Eigen/Core>
 #include <map>
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "choreo/sdk/character.h"
 #include "choreo/sdk/export.h"
@@ -96,8 +95,8 @@ struct Stages {
     bool ground = true;
     int first = 0, last = 0;  ///< inclusive
   };
-  std::vector<Run> runs;        ///< ground and flight, alternating, covering every frame
-  std::vector<int> support;     ///< per frame: how many effectors are planted
+  std::vector<Run> runs;     ///< ground and flight, alternating, covering every frame
+  std::vector<int> support;  ///< per frame: how many effectors are planted
   std::vector<Run> single, double_support;  ///< ground frames refined: runs of 1 and of ≥ 2
 };
 /// Stages from detected plants. A flight run shorter than `min_flight` frames between two ground

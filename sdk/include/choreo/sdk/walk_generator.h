@@ -10,12 +10,11 @@
 // and the walker faces world −Y with +X to its left; heights are world z.
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <string>
 #include <string_view>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "choreo/sdk/bvh.h"
 #include "choreo/sdk/export.h"
@@ -65,9 +64,9 @@ struct WalkOptions {
 
 /// One footprint: a foot's pose while it is planted.
 struct Footprint {
-  int side = 0;   ///< 0 = left, 1 = right
-  int first = 0;  ///< first frame of the stance (inclusive; clipped to the clip)
-  int last = 0;   ///< last frame of the stance (inclusive; clipped to the clip)
+  int side = 0;       ///< 0 = left, 1 = right
+  int first = 0;      ///< first frame of the stance (inclusive; clipped to the clip)
+  int last = 0;       ///< last frame of the stance (inclusive; clipped to the clip)
   int heel_last = 0;  ///< last frame the heel is planted (= last without heel rise)
   Eigen::Vector3d heel = Eigen::Vector3d::Zero();  ///< world position of the virtual heel, m
   Eigen::Vector3d toe = Eigen::Vector3d::Zero();   ///< world position of the toe joint, m
