@@ -11,7 +11,7 @@ add_dependencies(choreo_bench_kernel choreo_particles choreo_integrators choreo_
 add_executable(choreo_bench_plants plants_bench.cc)
 target_link_libraries(choreo_bench_plants PRIVATE choreo::sdk benchmark::benchmark choreo_flags)
 target_compile_definitions(choreo_bench_plants PRIVATE
-  CHOREO_SHARED_DATA_DIR="${CHOREO_SHARED_DATA_DIR}")
+  CHOREO_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 
 # the ray tracer against a bare Embree loop over the same scene
 if(TARGET choreo_render_embree)

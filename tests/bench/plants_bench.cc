@@ -3,11 +3,9 @@
 // target ≤ 20 ms), detecting both feet's plants over it (target ≤ 1 ms), and generating the
 // digest's 6 s forward walk. Run with --benchmark_repetitions=10 for medians with min and max.
 //
-// The capture is found at $CHOREO_SHARED_DATA/mocap/cmu_131_02.bvh, else in the shared data
-// folder beside the repository; without it the two capture benchmarks report an error and skip.
+// The capture is the one shipped in data/mocap.
 #include <benchmark/benchmark.h>
 
-#include <cstdlib>
 #include <fstream>
 #include <string>
 
@@ -19,10 +17,8 @@
 namespace choreo {
 namespace {
 
-std::string CmuPath() {
-  const char* env = std::getenv("CHOREO_SHARED_DATA");
-  return std::string(env ? env : CHOREO_SHARED_DATA_DIR) + "/mocap/cmu_131_02.bvh";
-}
+// the capture shipped in data/mocap
+std::string CmuPath() { return std::string(CHOREO_DATA_DIR) + "/mocap/cmu_131_02.bvh"; }
 
 sdk::MotionReadOptions CmuOptions() {
   sdk::MotionReadOptions o;

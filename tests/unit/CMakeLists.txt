@@ -25,6 +25,7 @@ target_link_libraries(choreo_kernel_tests PRIVATE choreo::core choreo_flags GTes
 target_include_directories(choreo_kernel_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
 target_compile_definitions(choreo_kernel_tests PRIVATE
   CHOREO_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
+  CHOREO_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
   CHOREO_TEST_PLUGIN_DIR="${CHOREO_TEST_PLUGIN_DIR}"
   CHOREO_BUILD_PLUGIN_DIR="${CHOREO_PLUGIN_OUTPUT_DIR}")
 add_dependencies(choreo_kernel_tests choreo_test_plugins choreo_integrators choreo_particles
@@ -44,6 +45,7 @@ add_executable(choreo_unit_tests
   sdk/character_test.cc
   sdk/bvh_export_test.cc
   sdk/bvh_test.cc
+  sdk/motion_test.cc
   sdk/dynamics_test.cc
   sdk/kinematics_test.cc
   sdk/manifold_test.cc
@@ -54,10 +56,6 @@ add_executable(choreo_unit_tests
 target_link_libraries(choreo_unit_tests PRIVATE choreo::core choreo_conformance choreo_flags
   GTest::gtest_main GTest::gmock)
 target_include_directories(choreo_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
-# the shared data beside the repository (the CMU capture); $CHOREO_SHARED_DATA overrides it at
-# run time, and the tests that need it skip without it
-target_compile_definitions(choreo_unit_tests PRIVATE
-  CHOREO_SHARED_DATA_DIR="${CHOREO_SHARED_DATA_DIR}")
 # the geometry tests reach the kernel's private backends, compiled in again here
 target_sources(choreo_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/src/shape_queries.cc
   ${PROJECT_SOURCE_DIR}/core/src/geometry_service.cc)
@@ -92,6 +90,7 @@ if(CHOREO_WITH_CERES)
 endif()
 target_compile_definitions(choreo_unit_tests PRIVATE
   CHOREO_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
+  CHOREO_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
   CHOREO_TEST_PLUGIN_DIR="${CHOREO_TEST_PLUGIN_DIR}"
   CHOREO_BUILD_PLUGIN_DIR="${CHOREO_PLUGIN_OUTPUT_DIR}")
 add_dependencies(choreo_unit_tests choreo_test_plugins choreo_integrators choreo_particles

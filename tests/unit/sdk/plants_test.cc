@@ -7,8 +7,6 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
-#include <cstdlib>
-#include <fstream>
 #include <string>
 
 #include "choreo/sdk/bvh.h"
@@ -22,11 +20,8 @@ using ::testing::ElementsAre;
 using ::testing::HasSubstr;
 using Vec3 = Eigen::Vector3d;
 
-// The shared capture: $CHOREO_SHARED_DATA, else the shared data folder beside the repository.
-std::string CmuPath() {
-  const char* env = std::getenv("CHOREO_SHARED_DATA");
-  return std::string(env ? env : CHOREO_SHARED_DATA_DIR) + "/mocap/cmu_131_02.bvh";
-}
+// the capture shipped in data/mocap
+std::string CmuPath() { return std::string(CHOREO_DATA_DIR) + "/mocap/cmu_131_02.bvh"; }
 
 // A single free body whose origin follows `path` (world, m) at `fps`.
 Motion PointMotion(const std::vector<Vec3>& path, double fps = 30.0) {
@@ -180,9 +175,6 @@ TEST(PlantFeet, HumanFeetStandOnTheirContactPoints) {
 }
 
 TEST(PlantFeet, CmuFeetAreTheAnklesWithAVirtualHeel) {
-  if (!std::ifstream(CmuPath()).good()) {
-    GTEST_SKIP() << "no shared capture at " << CmuPath();
-  }
   MotionReadOptions o;
   o.scale = 0.056444;
   Result<Motion> cmu = ReadMotion(CmuPath(), o);
@@ -353,9 +345,6 @@ TEST(PlantDetector, MillimetreNoiseOnTheRootKeepsTheForwardWalksPlants) {
 // ---- the CMU capture ----
 
 TEST(PlantDetector, CmuWalkHasAlternatingPlantsOnBothFeet) {
-  if (!std::ifstream(CmuPath()).good()) {
-    GTEST_SKIP() << "no shared capture at " << CmuPath();
-  }
   MotionReadOptions o;
   o.scale = 0.056444;
   Result<Motion> cmu = ReadMotion(CmuPath(), o);
