@@ -168,21 +168,34 @@ class BvhParser {
   // A decimal number: digits, sign, point and exponent only, so "nan", "inf" and hexadecimal are
   // refused, and the whole token must be used ("1.2.3" is not 1.2).
   Status ReadNumber(const std::string& what, double* out) {
-    if (AtEnd()) return Fail(Line(), "expected " + what + " (a number), found the end of the file");
+    return ReadNumberOf([&] { return what; }, out);
+  }
+  // The same, the description made only for a message: a capture's frames hold hundreds of
+  // thousands of numbers, and building each one's text and error beforehand took half the time
+  // of reading the CMU capture into a Motion.
+  template <class What>
+  Status ReadNumberOf(const What& what, double* out) {
+    if (AtEnd())
+      return Fail(Line(), "expected " + what() + " (a number), found the end of the file");
     const Token& t = Peek();
-    Status bad = Fail(t.line, "expected " + what + " (a finite decimal number), found '" +
-                                  std::string(t.text) + "'");
+    auto bad = [&] {
+      return Fail(t.line, "expected " + what() + " (a finite decimal number), found '" +
+                              std::string(t.text) + "'");
+    };
+    auto numeric = [](char c) {
+      return (c >= '0' && c <= '9') || c == '+' || c == '-' || c == '.' || c == 'e' || c == 'E';
+    };
     std::string_view s = t.text;
-    if (s.empty() || s.find_first_not_of("0123456789+-.eE") != std::string_view::npos) return bad;
+    if (s.empty() || !std::all_of(s.begin(), s.end(), numeric)) return bad();
     if (s.front() == '+') s.remove_prefix(1);  // from_chars takes no leading '+'
-    if (s.empty() || s.front() == '+') return bad;
+    if (s.empty() || s.front() == '+') return bad();
     double v = 0.0;
     const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
     if (r.ec == std::errc::result_out_of_range) {
-      return Fail(t.line, "expected " + what + " (a finite decimal number), found '" +
+      return Fail(t.line, "expected " + what() + " (a finite decimal number), found '" +
                               std::string(t.text) + "', which is out of the range of a double");
     }
-    if (r.ec != std::errc() || r.ptr != s.data() + s.size() || !std::isfinite(v)) return bad;
+    if (r.ec != std::errc() || r.ptr != s.data() + s.size() || !std::isfinite(v)) return bad();
     ++pos_;
     *out = v;
     return Status::Ok();
@@ -403,8 +416,11 @@ class BvhParser {
       }
       for (size_t k = 0; k < n; ++k) {
         double v = 0.0;
-        if (Status s = ReadNumber(
-                "value " + std::to_string(k + 1) + " of frame " + std::to_string(f + 1), &v);
+        if (Status s = ReadNumberOf(
+                [&] {
+                  return "value " + std::to_string(k + 1) + " of frame " + std::to_string(f + 1);
+                },
+                &v);
             !s.ok()) {
           return s;
         }
