@@ -62,7 +62,9 @@ void BM_DetectPlantsCmu(benchmark::State& state) {
     plants = p->effectors.at("LeftAnkle").size() + p->effectors.at("RightAnkle").size();
     benchmark::DoNotOptimize(plants);
   }
-  state.counters["plants"] = static_cast<double>(plants);
+  // one counter name for every benchmark: the CSV reporter wants the same columns in each row
+  state.counters["frames"] = static_cast<double>(m->frame_count());
+  if (plants != 29) state.SkipWithError("the capture's plants changed (29 expected)");
 }
 
 void BM_GenerateForwardWalk(benchmark::State& state) {
