@@ -411,6 +411,10 @@ Result<Plants> DetectPlants(const Motion& motion, const std::vector<PlantEffecto
     return Status::Error(who + ": speed = " + Num(options.speed) +
                          " m/s is not allowed; it must be > 0 (digest 003: 0.2)");
   }
+  if (!(options.speed_window >= 0.0) || !std::isfinite(options.speed_window)) {
+    return Status::Error(who + ": speed_window = " + Num(options.speed_window) +
+                         " s is not allowed; it must be ≥ 0 (1/15 s: ±1 frame at 30 Hz)");
+  }
   if (!(options.min_duration >= 0.0) || !std::isfinite(options.min_duration)) {
     return Status::Error(who + ": min_duration = " + Num(options.min_duration) +
                          " s is not allowed; it must be ≥ 0 (digest 003: 0.1)");
@@ -458,6 +462,9 @@ Result<Plants> DetectPlants(const Motion& motion, const std::vector<PlantEffecto
   const double fps = motion.fps;
   const int min_frames =
       std::max(1, static_cast<int>(std::ceil(options.min_duration * fps - 1e-9)));
+  // the speed is taken over frames i ± half: ±1 at 30 Hz, the same span of time at other rates
+  const size_t half =
+      static_cast<size_t>(std::max(1.0, std::round(0.5 * options.speed_window * fps)));
   Plants out;
   out.frame_count = frames;
   std::vector<char> on(frames);
@@ -469,7 +476,7 @@ Result<Plants> DetectPlants(const Motion& motion, const std::vector<PlantEffecto
         const Eigen::Vector3d& xf = x[f * np + k];
         double v = 0.0;
         if (frames > 1) {
-          const size_t a = f == 0 ? 0 : f - 1, b = f + 1 == frames ? f : f + 1;
+          const size_t a = f >= half ? f - half : 0, b = std::min(frames - 1, f + half);
           v = (x[b * np + k] - x[a * np + k]).norm() * fps / static_cast<double>(b - a);
         }
         on[f] = xf.z() - options.ground_height < options.height && v < options.speed;

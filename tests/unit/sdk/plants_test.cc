@@ -94,6 +94,21 @@ TEST(PlantDetector, SpeedIsTheCentralDifferenceAgainstTheThreshold) {
   EXPECT_TRUE(Detect(PointMotion(path), slow).empty());
 }
 
+TEST(PlantDetector, SpeedWindowSpansTheSameTimeAtEveryRate) {
+  // 120 Hz, on the ground at 0.1 m/s with one 4 mm glitch between frames 30 and 31: over ±1
+  // frame the glitch reads 0.34 m/s on two frames, more than the hysteresis closes; over the
+  // default 1/15 s (±4 frames) it reads 0.16 m/s
+  std::vector<Vec3> path(60);
+  for (size_t f = 1; f < path.size(); ++f) {
+    path[f] = path[f - 1] + Vec3(0.1 / 120.0 + (f == 31 ? 0.004 : 0.0), 0.0, 0.0);
+  }
+  EXPECT_THAT(Detect(PointMotion(path, 120.0)), ElementsAre(PlantInterval{0, 59}));
+  PlantOptions one_frame;
+  one_frame.speed_window = 0.0;  // h = 1
+  EXPECT_THAT(Detect(PointMotion(path, 120.0), one_frame),
+              ElementsAre(PlantInterval{0, 29}, PlantInterval{32, 59}));
+}
+
 TEST(PlantDetector, GroundHeightMovesTheHeightThreshold) {
   std::vector<Vec3> path(20, Vec3(0.0, 0.0, 1.02));
   EXPECT_TRUE(Detect(PointMotion(path)).empty());
@@ -327,18 +342,21 @@ TEST(PlantDetector, EulerAndQuaternionJointsGiveTheSamePlants) {
 }
 
 TEST(PlantDetector, MillimetreNoiseOnTheRootKeepsTheForwardWalksPlants) {
-  WalkOptions o;
-  o.noise = 0.001;
-  Result<Walk> w = GenerateWalk(WalkVariant::kForward, o);
-  ASSERT_TRUE(w.ok());
-  Result<Plants> p = DetectPlants(w->motion);
-  ASSERT_TRUE(p.ok());
-  for (const auto& [foot, x] : {std::pair{"LeftFoot", "_l"}, std::pair{"RightFoot", "_r"}}) {
-    const std::vector<PlantInterval> truth =
-        Truth(w->motion, {std::string("heel") + x, std::string("toe") + x});
-    const int worst = WorstEnd(truth, p->effectors.at(foot));
-    EXPECT_GE(worst, 0) << Show(truth) << " vs " << Show(p->effectors.at(foot));
-    EXPECT_LE(worst, 2);
+  for (double fps : {30.0, 120.0}) {
+    WalkOptions o;
+    o.noise = 0.001;
+    o.fps = fps;
+    Result<Walk> w = GenerateWalk(WalkVariant::kForward, o);
+    ASSERT_TRUE(w.ok());
+    Result<Plants> p = DetectPlants(w->motion);
+    ASSERT_TRUE(p.ok());
+    for (const auto& [foot, x] : {std::pair{"LeftFoot", "_l"}, std::pair{"RightFoot", "_r"}}) {
+      const std::vector<PlantInterval> truth =
+          Truth(w->motion, {std::string("heel") + x, std::string("toe") + x});
+      const int worst = WorstEnd(truth, p->effectors.at(foot));
+      EXPECT_GE(worst, 0) << fps << " Hz: " << Show(truth) << " vs " << Show(p->effectors.at(foot));
+      EXPECT_LE(worst, 2) << fps << " Hz";
+    }
   }
 }
 
@@ -367,8 +385,8 @@ TEST(PlantDetector, CmuWalkHasAlternatingPlantsOnBothFeet) {
   }
   // the feet take turns: in the time order of the plants' first frames, most neighbours belong to
   // different feet. This capture slides its feet (the standing foot pivots and glides while the
-  // other is lifted high), so the turns are not strict: 19 of 28 neighbours alternate, and 62% of
-  // the frames have a foot planted (measured with the digest's thresholds)
+  // other is lifted high), so the turns are not strict: 19 of 28 neighbours alternate, and 67% of
+  // the frames (841) have a foot planted (measured with the digest's thresholds)
   std::vector<std::pair<int, int>> starts;
   for (const PlantInterval& r : left) starts.push_back({r.first, 0});
   for (const PlantInterval& r : right) starts.push_back({r.first, 1});

@@ -37,8 +37,13 @@ struct PlantEffector {
 
 /// The detector's thresholds: digest 003 §4.3 by default.
 struct PlantOptions {
-  double height = 0.04;        ///< m: a point is low when less than this above the ground
-  double speed = 0.2;          ///< m/s: and slow when its speed (central differences) is below this
+  double height = 0.04;  ///< m: a point is low when less than this above the ground
+  double speed = 0.2;    ///< m/s: and slow when its speed is below this
+  /// s: the speed at frame i is the distance between frames i ± h over their time apart, with
+  /// h = max(1, round(speed_window·fps / 2)) (one-sided within h of the ends): ±1 frame at
+  /// 30 Hz, as the digest's 0.67 cm per frame reads, and ±4 at 120 Hz, so a capture's jitter and
+  /// a foot's slow approach count the same at any rate.
+  double speed_window = 1.0 / 15.0;
   double min_duration = 0.1;   ///< s: a plant lasts at least this (its frame count / fps)
   int hysteresis = 1;          ///< frames: gaps of up to this many frames inside a plant are closed
   double ground_height = 0.0;  ///< m: world z of the ground
