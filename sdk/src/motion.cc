@@ -7,9 +7,8 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
-#include <sstream>
-
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "choreo/sdk/assert.h"
 #include "choreo/sdk/bvh.h"
@@ -19,7 +18,9 @@ namespace choreo::sdk {
 
 namespace {
 
-std::string Who(const Motion& m) { return m.source.empty() ? "motion" : "motion '" + m.source + "'"; }
+std::string Who(const Motion& m) {
+  return m.source.empty() ? "motion" : "motion '" + m.source + "'";
+}
 
 std::string Num(double v) {
   std::ostringstream s;
@@ -78,7 +79,8 @@ Motion::Motion(std::shared_ptr<const CharacterModel> model_in, double fps_in, si
   if (model && frames > 0) {
     const Eigen::VectorXd neutral = model->NeutralQ();
     q.resize(frames * static_cast<size_t>(model->nq));
-    for (size_t f = 0; f < frames; ++f) std::copy(neutral.data(), neutral.data() + model->nq, frame(f));
+    for (size_t f = 0; f < frames; ++f)
+      std::copy(neutral.data(), neutral.data() + model->nq, frame(f));
   }
 }
 
@@ -127,8 +129,8 @@ Status Motion::Check() const {
   const long frames = static_cast<long>(frame_count());
   for (size_t k = 0; k < annotations.size(); ++k) {
     const MotionAnnotation& a = annotations[k];
-    const std::string what = who + ": annotation " + std::to_string(k) + " ('" + a.kind + "' of '" +
-                             a.effector + "')";
+    const std::string what =
+        who + ": annotation " + std::to_string(k) + " ('" + a.kind + "' of '" + a.effector + "')";
     if (a.kind.empty()) return Status::Error(what + " has no kind (e.g. \"plant\", \"mark\")");
     if (a.first < 0 || a.last < a.first || a.last >= frames) {
       return Status::Error(what + " covers frames " + std::to_string(a.first) + "–" +
@@ -159,8 +161,8 @@ Result<Motion> Slice(const Motion& motion, size_t first, size_t count) {
 Result<Motion> Concatenate(const Motion& a, const Motion& b) {
   if (Status s = SameCoordinates(a, b, "concatenate"); !s.ok()) return s;
   if (a.fps != b.fps) {
-    return Status::Error("concatenate: " + Who(a) + " runs at " + Num(a.fps) + " fps and " + Who(b) +
-                         " at " + Num(b.fps) + " fps; resample one first");
+    return Status::Error("concatenate: " + Who(a) + " runs at " + Num(a.fps) + " fps and " +
+                         Who(b) + " at " + Num(b.fps) + " fps; resample one first");
   }
   Motion out = a;
   out.q.insert(out.q.end(), b.q.begin(), b.q.end());
@@ -190,8 +192,7 @@ Result<Motion> Resample(const Motion& motion, double fps) {
   }
   const size_t n = motion.frame_count();
   // frames at k / fps up to the duration; a tiny tolerance keeps the last frame of an exact ratio
-  const size_t m =
-      n == 0 ? 0 : static_cast<size_t>(std::floor(motion.duration() * fps + 1e-9)) + 1;
+  const size_t m = n == 0 ? 0 : static_cast<size_t>(std::floor(motion.duration() * fps + 1e-9)) + 1;
   Motion out(motion.model, fps);
   out.source = motion.source;
   out.q.resize(m * static_cast<size_t>(motion.nq()));
@@ -292,8 +293,7 @@ std::vector<Eigen::Vector3d> PointPositions(const Motion& motion, const std::vec
 Result<std::vector<Eigen::Vector3d>> CenterOfMassTrajectory(const Motion& motion) {
   if (!motion.model) return Status::Error(Who(motion) + " has no character model");
   if (!(motion.model->TotalMass() > 0.0)) {
-    return Status::Error("centre of mass of " + Who(motion) + ": character '" +
-                         motion.model->name +
+    return Status::Error("centre of mass of " + Who(motion) + ": character '" + motion.model->name +
                          "' has no mass (a BVH skeleton needs bodies: read it with "
                          "body=\"de_leva\")");
   }
@@ -340,14 +340,17 @@ Status WriteAnnotations(const Motion& motion, const std::string& path) {
       << ", \"annotations\": [";
   for (size_t k = 0; k < motion.annotations.size(); ++k) {
     const MotionAnnotation& a = motion.annotations[k];
-    const nlohmann::ordered_json j = {{"effector", a.effector}, {"kind", a.kind},
-                                      {"first", a.first},       {"last", a.last},
+    const nlohmann::ordered_json j = {{"effector", a.effector},
+                                      {"kind", a.kind},
+                                      {"first", a.first},
+                                      {"last", a.last},
                                       {"note", a.note}};
     out << (k == 0 ? "\n  " : ",\n  ") << j.dump();
   }
   out << (motion.annotations.empty() ? "]}\n" : "\n]}\n");
   out.close();
-  if (!out) return Status::Error("cannot write annotation file '" + path + "': " + std::strerror(errno));
+  if (!out)
+    return Status::Error("cannot write annotation file '" + path + "': " + std::strerror(errno));
   return Status::Ok();
 }
 
@@ -391,12 +394,13 @@ Result<std::vector<MotionAnnotation>> ReadAnnotations(const std::string& path) {
     a.first = e["first"].get<int>();
     a.last = e["last"].get<int>();
     if (a.last < a.first) {
-      return Status::Error(who + ": \"last\" " + std::to_string(a.last) + " comes before \"first\" " +
-                           std::to_string(a.first));
+      return Status::Error(who + ": \"last\" " + std::to_string(a.last) +
+                           " comes before \"first\" " + std::to_string(a.first));
     }
     if (e.contains("effector")) {
       if (!e["effector"].is_string()) {
-        return Status::Error(who + ": \"effector\" is " + e["effector"].dump() + "; it must be a name");
+        return Status::Error(who + ": \"effector\" is " + e["effector"].dump() +
+                             "; it must be a name");
       }
       a.effector = e["effector"].get<std::string>();
     }
@@ -432,7 +436,8 @@ Result<Motion> ReadMotion(const std::string& path, const MotionReadOptions& opti
     Result<std::vector<MotionAnnotation>> notes = ReadAnnotations(side);
     if (!notes.ok()) return notes.status();
     out.annotations = std::move(notes.value());
-    if (Status s = out.Check(); !s.ok()) return Status::Error(s.message() + " (from '" + side + "')");
+    if (Status s = out.Check(); !s.ok())
+      return Status::Error(s.message() + " (from '" + side + "')");
   }
   return out;
 }

@@ -54,9 +54,15 @@ Eigen::Vector3d FileJointPosition(const BvhFile& file, size_t frame, const std::
     for (BvhChannel c : bj.channels) {
       const double v = file.values[frame * nc + col++];
       switch (c) {
-        case BvhChannel::kXposition: local.translate(Eigen::Vector3d(v, 0, 0)); break;
-        case BvhChannel::kYposition: local.translate(Eigen::Vector3d(0, v, 0)); break;
-        case BvhChannel::kZposition: local.translate(Eigen::Vector3d(0, 0, v)); break;
+        case BvhChannel::kXposition:
+          local.translate(Eigen::Vector3d(v, 0, 0));
+          break;
+        case BvhChannel::kYposition:
+          local.translate(Eigen::Vector3d(0, v, 0));
+          break;
+        case BvhChannel::kZposition:
+          local.translate(Eigen::Vector3d(0, 0, v));
+          break;
         case BvhChannel::kXrotation:
           local.rotate(Eigen::AngleAxisd(v * kPi / 180, Eigen::Vector3d::UnitX()));
           break;
@@ -95,8 +101,7 @@ TEST(Motion, ForwardKinematicsOfTheCmuCaptureMatchesTheFileComposedByHand) {
   ASSERT_TRUE(file.ok());
   for (bool quaternions : {true, false}) {
     const Motion m = ReadCmu(quaternions);
-    const std::vector<std::string> joints = {"LeftKnee", "RightAnkle", "Head", "lhand",
-                                             "RightToe"};
+    const std::vector<std::string> joints = {"LeftKnee", "RightAnkle", "Head", "lhand", "RightToe"};
     std::vector<int> bodies;
     for (const std::string& j : joints) bodies.push_back(m.model->FindBody(j));
     for (int b : bodies) ASSERT_GE(b, 0);
@@ -188,7 +193,8 @@ TEST(Motion, SlicesConcatenateBackToTheWhole) {
   ASSERT_FALSE(past.ok());
   EXPECT_THAT(past.status().message(), HasSubstr("lie outside its 1247 frames"));
   // motions of different characters do not concatenate
-  Motion arm(std::make_shared<const CharacterModel>(BuiltinCharacter("rig_arm2").value()), m.fps, 3);
+  Motion arm(std::make_shared<const CharacterModel>(BuiltinCharacter("rig_arm2").value()), m.fps,
+             3);
   Result<Motion> mixed = Concatenate(m, arm);
   ASSERT_FALSE(mixed.ok());
   EXPECT_THAT(mixed.status().message(), HasSubstr("are not motions of the same character"));
@@ -233,8 +239,8 @@ TEST(Motion, ResamplingSlerpsBallJoints) {
   ASSERT_TRUE(r.ok());
   ASSERT_EQ(r->frame_count(), 5u);
   for (size_t k = 0; k < 5; ++k) {
-    const Eigen::Quaterniond e(Eigen::AngleAxisd(kPi / 2 * static_cast<double>(k) / 4.0,
-                                                 Eigen::Vector3d::UnitZ()));
+    const Eigen::Quaterniond e(
+        Eigen::AngleAxisd(kPi / 2 * static_cast<double>(k) / 4.0, Eigen::Vector3d::UnitZ()));
     const double* q = r->frame(k);
     EXPECT_NEAR(q[0], e.w(), 1e-14);
     EXPECT_NEAR(q[3], e.z(), 1e-14);
@@ -298,17 +304,20 @@ TEST(Motion, AnnotationFilesRoundTripAndReportMistakes) {
   EXPECT_EQ(back->annotations, m.annotations);
   // a hand edit that breaks an entry is reported with the file, the entry and the field
   const std::string side = AnnotationPath(path);
-  std::ofstream(side) << "{\"version\": 1, \"annotations\": [\n"
-                         "  {\"effector\": \"LeftToe\", \"kind\": \"plant\", \"first\": 3, "
-                         "\"last\": 40},\n  {\"effector\": \"x\", \"kind\": \"plant\", \"first\": 9}\n]}\n";
+  std::ofstream(side)
+      << "{\"version\": 1, \"annotations\": [\n"
+         "  {\"effector\": \"LeftToe\", \"kind\": \"plant\", \"first\": 3, "
+         "\"last\": 40},\n  {\"effector\": \"x\", \"kind\": \"plant\", \"first\": 9}\n]}\n";
   Result<std::vector<MotionAnnotation>> bad = ReadAnnotations(side);
   ASSERT_FALSE(bad.ok());
   EXPECT_THAT(bad.status().message(), HasSubstr("entry 1: the field \"last\" is missing"));
   EXPECT_THAT(bad.status().message(), HasSubstr(side));
-  std::ofstream(side) << "{\"annotations\": [{\"kind\": \"plant\", \"first\": 3, \"last\": 99999}]}";
+  std::ofstream(side)
+      << "{\"annotations\": [{\"kind\": \"plant\", \"first\": 3, \"last\": 99999}]}";
   Result<Motion> outside = ReadMotion(path, options);
   ASSERT_FALSE(outside.ok());
-  EXPECT_THAT(outside.status().message(), HasSubstr("covers frames 3–99999; it must lie within 0–1246"));
+  EXPECT_THAT(outside.status().message(),
+              HasSubstr("covers frames 3–99999; it must lie within 0–1246"));
   std::remove(path.c_str());
   std::remove(side.c_str());
 }
