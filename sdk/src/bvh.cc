@@ -120,6 +120,11 @@ class BvhParser {
     if (text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);  // a UTF-8 byte order mark
     int line = 1;
     size_t i = 0;
+    // about one token per 8 characters in a motion capture's frames
+    tokens_.reserve(text.size() / 8 + 16);
+    auto space = [](char c) {
+      return c == ' ' || c == '\n' || c == '\t' || c == '\r' || c == '\v' || c == '\f';
+    };
     while (i < text.size()) {
       const char c = text[i];
       if (c == '\n') {
@@ -132,8 +137,7 @@ class BvhParser {
         ++i;
       } else {
         const size_t start = i;
-        while (i < text.size() && !std::isspace(static_cast<unsigned char>(text[i])) &&
-               text[i] != '{' && text[i] != '}') {
+        while (i < text.size() && !space(text[i]) && text[i] != '{' && text[i] != '}') {
           ++i;
         }
         tokens_.push_back({text.substr(start, i - start), line});
