@@ -52,7 +52,9 @@ add_executable(choreo_unit_tests
   sdk/kinematics_test.cc
   sdk/manifold_test.cc
   sdk/params_test.cc
-  sdk/settings_test.cc)
+  sdk/plants_test.cc
+  sdk/settings_test.cc
+  sdk/walk_generator_test.cc)
 target_link_libraries(choreo_unit_tests PRIVATE choreo::core choreo_conformance choreo_flags
   GTest::gtest_main GTest::gmock)
 target_include_directories(choreo_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
