@@ -8,9 +8,13 @@
 #include <csignal>
 
 #include "choreo/core/detached.h"
+#include "choreo/sdk/anthropometry.h"
 #include "choreo/sdk/bvh.h"
+#include "choreo/sdk/ik.h"
 #include "choreo/sdk/kinematics.h"
 #include "choreo/sdk/motion.h"
+#include "choreo/sdk/plants.h"
+#include "choreo/sdk/walk_generator.h"
 
 namespace py = pybind11;
 namespace sdk = choreo::sdk;
@@ -137,6 +141,61 @@ std::vector<sdk::MotionAnnotation> AnnotationsFrom(const py::iterable& list) {
     out.push_back(std::move(a));
   }
   return out;
+}
+
+Eigen::Vector3d Vec3(const py::handle& h, const std::string& what) {
+  std::vector<double> v;
+  try {
+    v = h.cast<std::vector<double>>();
+  } catch (const py::cast_error&) {
+    throw MotionError(what + " = " + std::string(py::repr(h)) + " is not 3 numbers");
+  }
+  if (v.size() != 3)
+    throw MotionError(what + " = " + std::string(py::repr(h)) + " needs 3 numbers");
+  return {v[0], v[1], v[2]};
+}
+
+sdk::PlantOptions PlantOptionsFrom(double height, double speed, double min_duration, int hysteresis,
+                                   double ground_height) {
+  sdk::PlantOptions o;
+  o.height = height;
+  o.speed = speed;
+  o.min_duration = min_duration;
+  o.hysteresis = hysteresis;
+  o.ground_height = ground_height;
+  return o;
+}
+
+std::vector<std::string> Names(const py::object& names) {
+  std::vector<std::string> out;
+  if (names.is_none()) return out;
+  if (py::isinstance<py::str>(names)) return {names.cast<std::string>()};
+  for (const py::handle& h : names) out.push_back(py::str(h));
+  return out;
+}
+
+py::dict Intervals(const std::map<std::string, std::vector<sdk::PlantInterval>>& m) {
+  py::dict out;
+  for (const auto& [name, list] : m) {
+    py::list l;
+    for (const sdk::PlantInterval& i : list) l.append(py::make_tuple(i.first, i.second));
+    out[py::str(name)] = l;
+  }
+  return out;
+}
+
+py::dict IkReportDict(const sdk::IkReport& r) {
+  py::dict d;
+  d["iterations"] = r.iterations;
+  d["converged"] = r.converged;
+  d["reachable"] = r.reachable;
+  d["stalled"] = r.stalled;
+  d["residual"] = r.max_position_residual;
+  d["orientation_residual"] = r.max_orientation_residual;
+  d["residuals"] = r.position_residual;
+  d["orientation_residuals"] = r.orientation_residual;
+  d["coordinates_at_limit"] = r.coordinates_at_limit;
+  return d;
 }
 
 }  // namespace
@@ -298,6 +357,59 @@ void BindMotion(py::module_& m) {
           },
           "(linear [frames, 3] kg·m/s, angular about the centre of mass [frames, 3] kg·m²/s)")
       .def(
+          "contacts",
+          [](const sdk::Motion& mo, const py::object& effectors, double height, double speed,
+             double min_duration, int hysteresis, double ground_height, bool points) -> py::object {
+            const sdk::Plants p = Take(sdk::DetectPlants(
+                mo, Names(effectors),
+                PlantOptionsFrom(height, speed, min_duration, hysteresis, ground_height)));
+            if (points) return py::make_tuple(Intervals(p.effectors), Intervals(p.points));
+            return Intervals(p.effectors);
+          },
+          py::arg("effectors") = py::none(), py::arg("height") = 0.04, py::arg("speed") = 0.2,
+          py::arg("min_duration") = 0.1, py::arg("hysteresis") = 1, py::arg("ground_height") = 0.0,
+          py::arg("points") = false,
+          "Foot plants {effector: [(first, last), ...]} (inclusive frames), by default the feet "
+          "with heel and toe merged; points=True also returns each point's own plants.")
+      .def(
+          "stages",
+          [](const sdk::Motion& mo, const py::object& effectors, int min_flight) {
+            const sdk::Stages st =
+                sdk::DetectStages(Take(sdk::DetectPlants(mo, Names(effectors))), min_flight);
+            auto runs = [](const std::vector<sdk::Stages::Run>& rs) {
+              py::list l;
+              for (const auto& r : rs)
+                l.append(py::make_tuple(r.ground ? "ground" : "flight", r.first, r.last));
+              return l;
+            };
+            py::dict d;
+            d["runs"] = runs(st.runs);
+            d["support"] = py::array_t<int>(st.support.size(), st.support.data());
+            d["single"] = runs(st.single);
+            d["double"] = runs(st.double_support);
+            return d;
+          },
+          py::arg("effectors") = py::none(), py::arg("min_flight") = 3,
+          "Ground and flight runs (digest 001 §3.3), planted effectors per frame, and the single- "
+          "and double-support runs.")
+      .def(
+          "effector_positions",
+          [](const sdk::Motion& mo, const py::object& effectors) {
+            const std::vector<std::string> names = Names(effectors);
+            const std::vector<sdk::PlantEffector> eff =
+                names.empty() ? Take(sdk::DefaultFeet(*mo.model))
+                              : Take(sdk::PlantEffectors(*mo.model, names));
+            py::dict out;
+            for (const sdk::PlantEffector& e : eff) {
+              for (const sdk::PlantPoint& p : e.points) {
+                out[py::str(p.name)] = Trajectory(sdk::PointPositions(mo, {p.body}, {p.local}));
+              }
+            }
+            return out;
+          },
+          py::arg("effectors") = py::none(),
+          "World positions [frames, 3] of the detector's points (heel_l, toe_l, ...).")
+      .def(
           "write_bvh",
           [](const sdk::Motion& mo, const std::string& path, double scale) {
             Check(sdk::WriteMotion(mo, path, scale));
@@ -325,6 +437,133 @@ void BindMotion(py::module_& m) {
     return PyModel{std::make_shared<const sdk::CharacterModel>(
         Take(choreo::core::LoadCharacterDetached(name)))};
   });
+
+  m.def(
+      "apply_de_leva",
+      [](const sdk::Motion& mo, double mass, const std::string& sex, const py::dict& mapping) {
+        sdk::DeLevaOptions o;
+        o.total_mass = mass;
+        if (sex == "male") {
+          o.sex = sdk::DeLevaSex::kMale;
+        } else if (sex == "female") {
+          o.sex = sdk::DeLevaSex::kFemale;
+        } else {
+          throw MotionError("de Leva bodies: sex = '" + sex +
+                            "' is not known; allowed: 'male', 'female'");
+        }
+        for (const auto& [segment, bodies] : mapping) {
+          o.mapping.emplace_back(py::str(segment),
+                                 Names(py::reinterpret_borrow<py::object>(bodies)));
+        }
+        return std::make_shared<sdk::Motion>(Take(sdk::WithDeLevaBodies(mo, o)));
+      },
+      py::arg("motion"), py::arg("mass"), py::arg("sex"), py::arg("mapping"));
+
+  m.def("de_leva_segments", &sdk::DeLevaSegmentNames);
+
+  m.def(
+      "walk",
+      [](const std::string& variant, double fps, double duration, double step_length, double cycle,
+         double duty, double radius, bool heel_rise, double noise, uint64_t seed,
+         bool quaternions) {
+        sdk::WalkOptions o;
+        o.fps = fps;
+        o.duration = duration;
+        o.step_length = step_length;
+        o.cycle = cycle;
+        o.duty = duty;
+        o.radius = radius;
+        o.heel_rise = heel_rise;
+        o.noise = noise;
+        o.seed = seed;
+        o.quaternions = quaternions;
+        const sdk::Walk w = Take(sdk::GenerateWalk(Take(sdk::ParseWalkVariant(variant)), o));
+        return std::make_shared<sdk::Motion>(w.motion);
+      },
+      py::arg("variant") = "forward", py::arg("fps") = 30.0, py::arg("duration") = 0.0,
+      py::arg("step_length") = 0.0, py::arg("cycle") = 0.0, py::arg("duty") = 0.6,
+      py::arg("radius") = 3.0, py::arg("heel_rise") = false, py::arg("noise") = 0.0,
+      py::arg("seed") = 1, py::arg("quaternions") = true);
+
+  m.def(
+      "ik",
+      [](const PyModel& model, const py::object& q0, const py::list& targets, bool move_root,
+         int max_iterations, double tolerance, const py::object& active) {
+        std::vector<sdk::IkTargetSpec> specs;
+        size_t k = 0;
+        for (const py::handle& h : targets) {
+          const std::string who = "ik target " + std::to_string(k++);
+          if (!py::isinstance<py::dict>(h))
+            throw MotionError(who + ": expected a dict, got " + std::string(py::repr(h)));
+          py::dict d = py::reinterpret_borrow<py::dict>(h);
+          for (const auto& [key, value] : d) {
+            const std::string kname = py::str(key);
+            if (kname != "body" && kname != "point" && kname != "position" &&
+                kname != "orientation" && kname != "weight") {
+              throw MotionError(who + ": unknown key '" + kname +
+                                "'; allowed: body, point, position, orientation, weight");
+            }
+          }
+          if (!d.contains("body") || !d.contains("position"))
+            throw MotionError(who + ": needs 'body' and 'position'");
+          sdk::IkTargetSpec t;
+          t.body = py::str(d["body"]);
+          t.position = Vec3(d["position"], who + " position");
+          if (d.contains("point")) t.point = Vec3(d["point"], who + " point");
+          if (d.contains("weight")) t.weight = d["weight"].cast<double>();
+          if (d.contains("orientation") && !d["orientation"].is_none()) {
+            const std::vector<double> w = d["orientation"].cast<std::vector<double>>();
+            if (w.size() != 4)
+              throw MotionError(who + ": orientation needs 4 numbers (w, x, y, z)");
+            t.has_orientation = true;
+            t.orientation = Eigen::Quaterniond(w[0], w[1], w[2], w[3]);
+          }
+          specs.push_back(std::move(t));
+        }
+        Eigen::VectorXd q = model.model->NeutralQ();
+        if (!q0.is_none()) {
+          const std::vector<double> given = q0.cast<std::vector<double>>();
+          q = Eigen::Map<const Eigen::VectorXd>(given.data(),
+                                                static_cast<Eigen::Index>(given.size()));
+        }
+        sdk::IkOptions o;
+        o.move_root = move_root;
+        o.max_iterations = max_iterations;
+        o.tolerance = tolerance;
+        if (!active.is_none()) {
+          for (const py::handle& h : active) o.active.push_back(h.cast<bool>() ? 1 : 0);
+        }
+        const sdk::IkSolution sol = Take(sdk::InverseKinematics(*model.model, q, specs, o));
+        return py::make_tuple(py::array_t<double>(sol.q.size(), sol.q.data()),
+                              IkReportDict(sol.report));
+      },
+      py::arg("model"), py::arg("q0"), py::arg("targets"), py::arg("move_root") = false,
+      py::arg("max_iterations") = 100, py::arg("tolerance") = 1e-10,
+      py::arg("active") = py::none());
+
+  m.def(
+      "two_bone_ik",
+      [](const PyModel& model, const py::object& q0, const std::string& upper,
+         const std::string& lower, const std::string& end, const py::handle& target,
+         const py::handle& pole, const py::handle& end_point) {
+        const sdk::TwoBoneChain chain = Take(sdk::ResolveTwoBoneChain(
+            *model.model, upper, lower, end, Vec3(end_point, "end_point")));
+        std::vector<double> q = q0.cast<std::vector<double>>();
+        if (q.size() != static_cast<size_t>(model.model->nq)) {
+          throw MotionError("two_bone_ik: q has " + std::to_string(q.size()) +
+                            " values; character '" + model.model->name + "' needs " +
+                            std::to_string(model.model->nq));
+        }
+        const sdk::TwoBoneReport r = sdk::SolveTwoBone(*model.model, chain, Vec3(target, "target"),
+                                                       Vec3(pole, "pole"), q.data());
+        py::dict d;
+        d["reachable"] = r.reachable;
+        d["limited"] = r.limited;
+        d["residual"] = r.residual;
+        return py::make_tuple(py::array_t<double>(q.size(), q.data()), d);
+      },
+      py::arg("model"), py::arg("q"), py::arg("upper"), py::arg("lower"), py::arg("end"),
+      py::arg("target"), py::arg("pole"), py::arg("end_point") = py::make_tuple(0.0, 0.0, 0.0));
 }
 
 }  // namespace choreo::python

@@ -20,10 +20,12 @@ import sys as _sys
 from . import _choreo
 from ._choreo import SceneError
 from .character import Character, CharacterError
-from .motion import Model, Motion, MotionError, filter, from_recording, read_bvh  # noqa: A004
+from .motion import (Model, Motion, MotionError, filter, from_recording, ik, read_bvh,  # noqa: A004
+                     two_bone_ik, walk)
 
 __all__ = ["World", "Handle", "ObjectProxy", "SceneError", "Character", "CharacterError", "load", "export_bvh",
-           "plugins", "Motion", "Model", "MotionError", "read_bvh", "filter", "from_recording",
+           "plugins", "Motion", "Model", "MotionError", "read_bvh", "filter", "from_recording", "ik",
+           "two_bone_ik", "walk",
            "ABI_VERSION"]
 Motion.from_recording = staticmethod(from_recording)
 __version__ = _choreo.__version__

@@ -169,3 +169,45 @@ def filter(type_id, motion, progress=True, **params):  # noqa: A001 (the issue's
     if report["interrupted"]:
         _warnings.warn(f"{type_id}: interrupted; the result is the filter's best so far", stacklevel=2)
     return out, report
+
+
+def walk(variant="forward", fps=30.0, duration=0.0, step_length=0.0, cycle=0.0, duty=0.6, radius=3.0,
+         heel_rise=False, noise=0.0, seed=1, quaternions=True):
+    """A generated walk on the 20-joint skeleton of digest 003 §8 with exact foot plants, its
+    ground-truth plant intervals as annotations (effectors heel_l, toe_l, heel_r, toe_r; note
+    "ground truth"). variant: forward, sidestep, backward, stop_and_go, weave, circle, cyclic. A 0
+    takes the variant's default (step 0.6 m, cycle 1.0 s; see docs/techniques/plants_and_walks.md).
+    Write it with .write_bvh(path)."""
+    return _choreo.walk(str(variant), float(fps), float(duration), float(step_length), float(cycle),
+                        float(duty), float(radius), bool(heel_rise), float(noise), int(seed),
+                        bool(quaternions))
+
+
+def _model_of(model):
+    if isinstance(model, Motion):
+        return model.model
+    if isinstance(model, Model):
+        return model
+    return _choreo.builtin_model(_os.fspath(model))
+
+
+def ik(model, q0=None, targets=(), move_root=False, max_iterations=100, tolerance=1e-10, active=None):
+    """Inverse kinematics by damped least squares, joint limits respected.
+
+    model: a Model, a Motion's model, or what `model=` names ("human"). q0: the start (nq values;
+    None = the neutral pose). targets: dicts {body, position (world), point (body-local, default
+    the origin), orientation (world w, x, y, z; optional), weight (default 1)}. The root stays where
+    q0 puts it unless move_root. Returns (q, report): report holds iterations, converged,
+    reachable, residual (m, the worst target), orientation_residual (rad), residuals (per target).
+    An unreachable target is reported, not raised; an unknown body is raised with the names."""
+    return _choreo.ik(_model_of(model), q0, list(targets), bool(move_root), int(max_iterations),
+                      float(tolerance), active)
+
+
+def two_bone_ik(model, q, upper, lower, end, target, pole, end_point=(0.0, 0.0, 0.0)):
+    """The analytic two-bone solver: sets the `upper` (hip) and `lower` (knee) joints of q so the
+    `end` body's `end_point` reaches `target` exactly, the middle joint in the plane through the
+    upper joint, the target and the `pole` point. Returns (q, report) with reachable, limited and
+    residual (m)."""
+    return _choreo.two_bone_ik(_model_of(model), q, str(upper), str(lower), str(end), target, pole,
+                               end_point)

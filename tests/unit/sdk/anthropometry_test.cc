@@ -330,7 +330,9 @@ TEST(DeLeva, BodiesForTheDigest003SkeletonMaleAndFemale) {
     ExpectDeLeva(m, rep.value(), opt, 16);
     // thigh 0.45 m and shank 0.45 m, as the digest builds them
     for (const DeLevaSegment& s : rep->segments) {
-      if (s.name == "thigh_r" || s.name == "shank_r") EXPECT_NEAR(s.length, 0.45, 1e-12);
+      if (s.name == "thigh_r" || s.name == "shank_r") {
+        EXPECT_NEAR(s.length, 0.45, 1e-12);
+      }
     }
   }
 }

@@ -225,7 +225,9 @@ TEST(Ik, AJointLimitStopsTheSolutionOnTheLimit) {
   EXPECT_EQ(r->report.coordinates_at_limit, 1);
   // every other coordinate is untouched
   for (int k = 0; k < m.nq; ++k) {
-    if (k != knee_q) EXPECT_EQ(r->q[k], bent[k]) << k;
+    if (k != knee_q) {
+      EXPECT_EQ(r->q[k], bent[k]) << k;
+    }
   }
   // the same target with the hip free as well is met with the knee still within its range
   opt.active[static_cast<size_t>(m.v_index[static_cast<size_t>(m.FindBody("thigh_l"))])] = 1;
