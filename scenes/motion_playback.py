@@ -30,10 +30,11 @@ if not os.path.exists(path):
     raise SystemExit(f"motion_playback.py: no motion file at '{os.path.normpath(path)}'; pass a "
                      "BVH path as the scene's first argument")
 
+walk = choreo.read_bvh(path, scale=scale)
 world = choreo.World(dt=1.0 / 120.0)
-captured = world.add("choreo.motion.playback", name="captured", motion=path, scale=scale,
+captured = world.add("choreo.motion.playback", name="captured", motion=walk,
                      bodies="LeftAnkle, RightAnkle, LeftToe, RightToe")
-slow = world.add("choreo.motion.playback", name="half_speed", motion=path, scale=scale,
+slow = world.add("choreo.motion.playback", name="half_speed", motion=walk,
                  speed=0.5, offset=(1.0, 0.0, 0.0), color=(0.85, 0.45, 0.3))
 world.camera(eye=(3.5, -5.0, 1.8), target=(0.7, 0.3, 0.8))  # they walk towards -y
 

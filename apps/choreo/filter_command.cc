@@ -111,8 +111,11 @@ int FilterCommand(const Args& args) {
   const sdk::FilterReport& r = context.report;
   if (!quiet) {
     std::cout << type_id << ": " << (r.summary.empty() ? "done" : r.summary) << " (" << r.iterations
-              << " iterations, residual " << r.residual << (r.residual_unit.empty() ? "" : " ")
-              << r.residual_unit << (r.converged ? "" : ", not converged") << ")\n";
+              << (r.iterations == 1 ? " iteration" : " iterations");
+    // a residual means something only where the filter names its unit
+    if (!r.residual_unit.empty())
+      std::cout << ", residual " << r.residual << " " << r.residual_unit;
+    std::cout << (r.converged ? "" : ", not converged") << ")\n";
     for (const auto& [k, v] : r.values) std::cout << "  " << k << " = " << v << "\n";
     if (r.best_so_far) std::cout << "  interrupted: " << out << " holds the best result so far\n";
     std::cout << "wrote " << out << " (" << result.value().frame_count() << " frames)\n";

@@ -11,45 +11,9 @@ namespace choreo::articulated {
 
 namespace {
 
-bool UsesEulerJoints(const sdk::CharacterModel& model) {
-  for (const sdk::Body& b : model.bodies) {
-    if (b.joint.type == sdk::JointType::kEuler3 || b.joint.type == sdk::JointType::kFreeEuler) {
-      return true;
-    }
-  }
-  return false;
-}
-
-// The target motion the settings name: the one place it comes from, so a future in-memory
-// source (a MOTION parameter) changes this function only. It is read with the character's kind
-// of joints (Euler for a character loaded from a BVH file, quaternions otherwise).
-sdk::Result<sdk::Motion> LoadTargetMotion(const PdSettings& settings,
-                                          const sdk::CharacterModel& character) {
-  sdk::MotionReadOptions options;
-  options.scale = settings.motion_scale;
-  options.y_up = settings.motion_y_up;
-  options.quaternions = !UsesEulerJoints(character);
-  auto motion = sdk::ReadMotion(settings.motion, options);
-  if (!motion.ok()) return sdk::Status::Error("parameter 'motion': " + motion.status().message());
-  return motion;
-}
-
-// "coordinate 7 is 'a' in the motion and 'b' in the character", or "" when they agree
-std::string FirstMismatch(const sdk::CharacterModel& motion, const sdk::CharacterModel& character) {
-  const std::vector<std::string> a = motion.CoordinateNames(), b = character.CoordinateNames();
-  const std::string counts =
-      a.size() == b.size() ? "" : " (the motion has " + std::to_string(a.size()) +
-                                      " coordinates, the character " + std::to_string(b.size()) + ")";
-  const size_t n = std::min(a.size(), b.size());
-  for (size_t i = 0; i < n; ++i) {
-    if (a[i] != b[i]) {
-      return "coordinate " + std::to_string(i) + " is '" + a[i] + "' in the motion and '" + b[i] +
-             "' in the character" + counts;
-    }
-  }
-  if (a.size() == b.size()) return "";
-  return "coordinate " + std::to_string(n) + " ('" + (a.size() > n ? a[n] : b[n]) + "') is only in " +
-         (a.size() > n ? "the motion" : "the character") + counts;
+// the motion's file, or what it is when it was made in memory
+std::string MotionName(const sdk::Motion& m) {
+  return m.source.empty() ? "a motion of " + std::to_string(m.frame_count()) + " frames" : m.source;
 }
 
 }  // namespace
@@ -69,12 +33,10 @@ sdk::FieldList<PdSettings> PdSettings::Fields() {
                  "Per-velocity derivative gains (nv values; [] = kd everywhere)."),
       sdk::Field("targets", &S::targets, "1", sdk::kAnyReal,
                  "Target coordinates q* (nq values; [] = hold the pose at the first step)."),
-      sdk::PathField("motion", &S::motion,
-                     "A BVH file whose frames are the target q*(t), sampled at the world time, "
-                     "its manifold velocity the target v* (\"\" = the fixed 'targets')."),
-      sdk::Field("motion_scale", &S::motion_scale, "m", {1e-6, 1e3},
-                 "Metres per unit of the motion's BVH file."),
-      sdk::Field("motion_y_up", &S::motion_y_up, "The motion's BVH file is Y-up."),
+      sdk::MotionField("motion", &S::motion,
+                       "The target motion q*(t), sampled at the world time, its manifold velocity "
+                       "the target v*: a choreo.Motion (choreo.read_bvh(path, scale=...)) or the "
+                       "path of a BVH file in centimetres, Y up (\"\" = the fixed 'targets')."),
       sdk::EnumField("motion_end", &S::motion_end, "loop|hold",
                      "Past the motion's last frame: start again at the first one, or hold the "
                      "last."),
@@ -115,8 +77,8 @@ PdController::PdController(const PdSettings& settings, sdk::Host& host)
   const std::vector<double>& given = settings.targets;
   if (!given.empty() && given.size() != static_cast<size_t>(model_->nq)) {
     throw sdk::Error("parameter 'targets' has " + std::to_string(given.size()) +
-                     " values; character '" + model_->name + "' has " +
-                     std::to_string(model_->nq) + " coordinates ([] = hold the start pose)");
+                     " values; character '" + model_->name + "' has " + std::to_string(model_->nq) +
+                     " coordinates ([] = hold the start pose)");
   }
   initial_target_ = given;
   unactuated_ = model_->UnactuatedVelocities();
@@ -126,38 +88,25 @@ PdController::PdController(const PdSettings& settings, sdk::Host& host)
   error_.assign(nv, 0.0);
   v_target_.assign(nv, 0.0);
   ComputeGains();
-  if (!settings.motion.empty()) {
-    auto motion = LoadTargetMotion(settings, *model_);
-    if (!motion.ok()) throw sdk::Error(motion.status().message());
-    UseMotion(std::move(motion).value());
-  }
+  if (settings.motion) UseMotion(*settings.motion);
 }
 
-PdController::PdController(const PdSettings& settings, sdk::Host& host, sdk::Motion motion)
-    : PdController(
-          [&] {
-            PdSettings s = settings;
-            s.motion.clear();
-            return s;
-          }(),
-          host) {
-  settings_.motion = settings.motion;
-  UseMotion(std::move(motion));
-}
-
-void PdController::UseMotion(sdk::Motion motion) {
+void PdController::UseMotion(const sdk::Motion& motion) {
+  const std::string name = MotionName(motion);
   if (!motion.model || motion.frame_count() == 0) {
-    throw sdk::Error("parameter 'motion' = '" + settings_.motion + "' has no frames");
+    throw sdk::Error("parameter 'motion' = '" + name + "' has no frames");
   }
-  const std::string mismatch = FirstMismatch(*motion.model, *model_);
-  if (!mismatch.empty()) {
-    throw sdk::Error("parameter 'motion' = '" + settings_.motion + "' does not fit character '" +
-                     target_.name + "' (model '" + model_->name + "') that PD controller '" +
-                     (host_ ? host_->Name() : std::string("pd")) + "' drives: " + mismatch +
-                     "\nhint: a character loaded from the same BVH file has its Euler joints, "
-                     "and 'motion_scale' must be the scale it was built at");
+  // Euler or quaternion joints, whichever the character has
+  auto on = sdk::MotionOnModel(motion, std::make_shared<const sdk::CharacterModel>(*model_));
+  if (!on.ok()) {
+    throw sdk::Error("parameter 'motion' = '" + name + "' does not fit character '" + target_.name +
+                     "' (model '" + model_->name + "') that PD controller '" +
+                     (host_ ? host_->Name() : std::string("pd")) +
+                     "' drives: " + on.status().message() +
+                     "\nhint: read the motion at the scale the character was built at "
+                     "(choreo.read_bvh(path, scale=...))");
   }
-  motion_ = std::move(motion);
+  motion_ = std::move(on).value();
   motion_v_ = sdk::Velocities(motion_);
 }
 
@@ -234,8 +183,8 @@ void PdController::ComputeGains() {
     // lowering the defaults is routine (light distal joints); lowering gains the scene gave is
     // a change of what the user asked for, so it is a warning
     const PdSettings defaults;
-    const bool given = !kp_list_.empty() || !kd_list_.empty() || kp_ != defaults.kp ||
-                       kd_ != defaults.kd;
+    const bool given =
+        !kp_list_.empty() || !kd_list_.empty() || kp_ != defaults.kp || kd_ != defaults.kd;
     host_->Log(given ? sdk::LogLevel::kWarning : sdk::LogLevel::kInfo,
                std::to_string(clamped) + " velocities have their " +
                    (given ? "given " : "default ") +
@@ -314,25 +263,27 @@ void PdController::DescribeInterface(sdk::Interface& out) {
                           v.shape = {static_cast<int64_t>(v.data.size())};
                         },
                         false});
-  out.probes.push_back({"gains", "The gains in use per velocity (nv × 2: kp, kd), after the stability clamp.",
-                        [this](sdk::ConstStateView, sdk::ProbeValue& v) {
-                          v.data.clear();
-                          for (size_t i = 0; i < kp_eff_.size(); ++i) {
-                            v.data.push_back(kp_eff_[i]);
-                            v.data.push_back(kd_eff_[i]);
-                          }
-                          v.shape = {static_cast<int64_t>(kp_eff_.size()), 2};
-                        },
-                        false});
+  out.probes.push_back(
+      {"gains", "The gains in use per velocity (nv × 2: kp, kd), after the stability clamp.",
+       [this](sdk::ConstStateView, sdk::ProbeValue& v) {
+         v.data.clear();
+         for (size_t i = 0; i < kp_eff_.size(); ++i) {
+           v.data.push_back(kp_eff_[i]);
+           v.data.push_back(kd_eff_[i]);
+         }
+         v.shape = {static_cast<int64_t>(kp_eff_.size()), 2};
+       },
+       false});
   const sdk::CharacterModel* m = model_;
   out.actions.push_back({"set_target",
                          "Sets the target coordinates q* (nq values); with a motion, the next "
                          "step's motion pose replaces them.",
                          [m](sdk::StateView s, std::span<const double> a) {
                            if (a.size() != static_cast<size_t>(m->nq)) {
-                             return sdk::Status::Error("set_target of a PD controller on '" + m->name +
-                                                       "' needs " + std::to_string(m->nq) +
-                                                       " values, got " + std::to_string(a.size()));
+                             return sdk::Status::Error("set_target of a PD controller on '" +
+                                                       m->name + "' needs " +
+                                                       std::to_string(m->nq) + " values, got " +
+                                                       std::to_string(a.size()));
                            }
                            std::copy(a.begin(), a.end(), s.aux.begin());
                            m->NormalizeQuaternions(s.aux.data());

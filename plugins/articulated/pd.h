@@ -33,9 +33,7 @@ struct PdSettings {
   std::vector<double> kp_list;  ///< per velocity (nv; empty = kp everywhere)
   std::vector<double> kd_list;  ///< per velocity (nv; empty = kd everywhere)
   std::vector<double> targets;  ///< q* (nq; empty = hold the pose at the first step)
-  std::string motion;           ///< a BVH file: q*(t) follows it ("" = the fixed targets)
-  double motion_scale = 0.01;   ///< m per unit of the BVH file
-  bool motion_y_up = true;      ///< the BVH file is Y-up
+  sdk::MotionPtr motion;        ///< q*(t) follows it (null = the fixed targets)
   PdMotionEnd motion_end = PdMotionEnd::kLoop;
   PdRoot root = PdRoot::kFree;
   double root_kp = 2e4;  ///< N/m on the root's translations, N·m/rad on its rotations
@@ -51,8 +49,6 @@ class PdController final : public sdk::Controller {
   /// Checks what the schema cannot: the target is a character, the lists fit its nv and nq, the
   /// motion's coordinates are the character's.
   PdController(const PdSettings& settings, sdk::Host& host);
-  /// For tests: a target motion made in code (replaces `settings.motion`).
-  PdController(const PdSettings& settings, sdk::Host& host, sdk::Motion motion);
 
   sdk::StateLayout Layout() const override;
   void InitState(sdk::StateView state) const override;
@@ -67,7 +63,7 @@ class PdController final : public sdk::Controller {
 
  private:
   void ComputeGains();
-  void UseMotion(sdk::Motion motion);
+  void UseMotion(const sdk::Motion& motion);
 
   sdk::ObjectRef target_;
   const sdk::CharacterModel* model_ = nullptr;

@@ -1,6 +1,7 @@
-# choreo.motion: the kinematic playback character (motions, IK and plant detection live in the SDK).
+# choreo.motion: the kinematic playback character and motion filters (motions, IK and plant
+# detection live in the SDK).
 choreo_add_plugin(motion
-  SOURCES plugin.cc playback.cc playback.h
+  SOURCES plugin.cc playback.cc playback.h filters.cc filters.h
   TESTS   tests/playback_test.cc playback.cc)
 # the tests read tests/data and the CMU capture in data/mocap
 if(TARGET choreo_motion_tests)

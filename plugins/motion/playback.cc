@@ -17,20 +17,16 @@ namespace {
 // whether set_pose holds a pose (1) or not (0), then that pose (nq)
 constexpr int kAuxSource = 0, kAuxMotionTime = 1, kAuxHeld = 2, kAuxPose = 3;
 
-bool UsesEulerJoints(const sdk::CharacterModel& model) {
-  for (const sdk::Body& b : model.bodies) {
-    if (b.joint.type == sdk::JointType::kEuler3 || b.joint.type == sdk::JointType::kFreeEuler) {
-      return true;
-    }
-  }
-  return false;
-}
-
 std::string Trim(std::string_view s) {
   const size_t b = s.find_first_not_of(" \t");
   if (b == std::string_view::npos) return "";
   const size_t e = s.find_last_not_of(" \t");
   return std::string(s.substr(b, e - b + 1));
+}
+
+// the motion's file, or what it is when it was made in memory
+std::string MotionName(const sdk::Motion& m) {
+  return m.source.empty() ? "a motion of " + std::to_string(m.frame_count()) + " frames" : m.source;
 }
 
 sdk::Motion LoadOrThrow(const PlaybackSettings& settings, sdk::Host& host) {
@@ -52,15 +48,14 @@ std::string Names(const sdk::CharacterModel& model) {
 sdk::FieldList<PlaybackSettings> PlaybackSettings::Fields() {
   using S = PlaybackSettings;
   return sdk::Fields<S>(
-      sdk::PathField("motion", &S::motion,
-                     "The BVH file played (\"\" = no motion: the model's neutral pose, or what "
-                     "'q_target' and set_pose give)."),
+      sdk::MotionField("motion", &S::motion,
+                       "The motion played: a choreo.Motion (choreo.read_bvh(path, scale=...)) or "
+                       "the path of a BVH file in centimetres, Y up (\"\" = none: the model's "
+                       "neutral pose, or what 'q_target' and set_pose give)."),
       sdk::Field("model", &S::model,
                  "The character shown: \"\" = the motion's own skeleton (the built-in human "
                  "without a motion), or a built-in name, .bvh or MJCF .xml file whose "
-                 "coordinates match the motion's."),
-      sdk::Field("scale", &S::scale, "m", {1e-6, 1e3}, "Metres per unit of the BVH file."),
-      sdk::Field("y_up", &S::y_up, "The BVH file is Y-up (turned into the Z-up world)."),
+                 "bodies match the motion's."),
       sdk::EnumField("end", &S::end, "loop|hold",
                      "Past the last frame: start again at the first one, or hold the last."),
       sdk::Field("speed", &S::speed, "1", {-100.0, 100.0},
@@ -80,29 +75,6 @@ sdk::FieldList<PlaybackSettings> PlaybackSettings::Fields() {
       sdk::Field("color", &S::color, "1", {0.0, 1.0}, "Drawing colour, RGB in [0, 1]."));
 }
 
-std::string CoordinateMismatch(const sdk::CharacterModel& a, std::string_view a_name,
-                               const sdk::CharacterModel& b, std::string_view b_name) {
-  const std::vector<std::string> na = a.CoordinateNames(), nb = b.CoordinateNames();
-  const size_t n = std::min(na.size(), nb.size());
-  std::string counts;
-  if (na.size() != nb.size()) {
-    counts = " (" + std::string(a_name) + " has " + std::to_string(na.size()) + " coordinates, " +
-             std::string(b_name) + " " + std::to_string(nb.size()) + ")";
-  }
-  for (size_t i = 0; i < n; ++i) {
-    if (na[i] != nb[i]) {
-      return "coordinate " + std::to_string(i) + " is '" + na[i] + "' in " + std::string(a_name) +
-             " and '" + nb[i] + "' in " + std::string(b_name) + counts;
-    }
-  }
-  if (!counts.empty()) {
-    const bool a_longer = na.size() > nb.size();
-    return "coordinate " + std::to_string(n) + " ('" + (a_longer ? na[n] : nb[n]) +
-           "') is only in " + std::string(a_longer ? a_name : b_name) + counts;
-  }
-  return "";
-}
-
 sdk::Result<sdk::Motion> LoadPlaybackMotion(const PlaybackSettings& settings, sdk::Host& host) {
   std::optional<sdk::CharacterModel> named;
   if (!settings.model.empty()) {
@@ -110,7 +82,7 @@ sdk::Result<sdk::Motion> LoadPlaybackMotion(const PlaybackSettings& settings, sd
     if (!model.ok()) return sdk::Status::Error("parameter 'model': " + model.status().message());
     named = std::move(model).value();
   }
-  if (settings.motion.empty()) {
+  if (!settings.motion) {
     if (!named) {
       auto human = sdk::BuiltinCharacter("human");
       if (!human.ok()) return human.status();
@@ -118,32 +90,22 @@ sdk::Result<sdk::Motion> LoadPlaybackMotion(const PlaybackSettings& settings, sd
     }
     return sdk::Motion(std::make_shared<const sdk::CharacterModel>(std::move(*named)), 30.0, 0);
   }
-  sdk::MotionReadOptions options;
-  options.scale = settings.scale;
-  options.y_up = settings.y_up;
-  // a model loaded from a BVH file keeps its Euler joints; the motion must use the same ones
-  options.quaternions = !named || !UsesEulerJoints(*named);
-  auto motion = sdk::ReadMotion(settings.motion, options);
-  if (!motion.ok()) return sdk::Status::Error("parameter 'motion': " + motion.status().message());
-  if (named) {
-    const std::string mismatch =
-        CoordinateMismatch(*motion.value().model, "the motion '" + settings.motion + "'", *named,
-                           "model '" + settings.model + "'");
-    if (!mismatch.empty()) {
-      return sdk::Status::Error("parameter 'model' = '" + settings.model +
-                                "' does not fit parameter 'motion' = '" + settings.motion +
-                                "': " + mismatch +
-                                "\nhint: leave 'model' empty to show the motion's own skeleton");
-    }
-    motion.value().model = std::make_shared<const sdk::CharacterModel>(std::move(*named));
+  if (!named) return *settings.motion;
+  auto on = sdk::MotionOnModel(*settings.motion,
+                               std::make_shared<const sdk::CharacterModel>(std::move(*named)));
+  if (!on.ok()) {
+    return sdk::Status::Error("parameter 'model' = '" + settings.model +
+                              "' does not fit parameter 'motion' = '" +
+                              MotionName(*settings.motion) + "': " + on.status().message() +
+                              "\nhint: leave 'model' empty to show the motion's own skeleton");
   }
-  return motion;
+  return on;
 }
 
 Playback::Playback(const PlaybackSettings& settings, sdk::Host& host)
     : Playback(LoadOrThrow(settings, host), settings, host.TimeStep()) {
   description_ = "playback character '" + host.Name() + "'" +
-                 (settings.motion.empty() ? "" : " (motion '" + settings.motion + "')");
+                 (settings.motion ? " (motion '" + MotionName(*settings.motion) + "')" : "");
 }
 
 Playback::Playback(sdk::Motion motion, const PlaybackSettings& settings, double dt)

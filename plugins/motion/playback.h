@@ -27,10 +27,8 @@ enum class PlaybackEnd : int {
 /// The parameters of choreo.motion.playback (Fields() names, bounds and docs; defaults are the
 /// initialisers).
 struct PlaybackSettings {
-  std::string motion;   ///< a BVH file ("" = no motion: the model's neutral pose)
-  std::string model;    ///< the character shown ("" = the motion's own skeleton, else "human")
-  double scale = 0.01;  ///< metres per file unit of the BVH file
-  bool y_up = true;     ///< the BVH file is Y-up (turned into the Z-up world)
+  sdk::MotionPtr motion;  ///< the motion played (null = none: the model's neutral pose)
+  std::string model;      ///< the character shown ("" = the motion's own skeleton, else "human")
   PlaybackEnd end = PlaybackEnd::kLoop;
   double speed = 1.0;            ///< motion seconds per world second
   double start = 0.0;            ///< s, the motion time shown at world time 0
@@ -44,17 +42,11 @@ struct PlaybackSettings {
   static sdk::FieldList<PlaybackSettings> Fields();
 };
 
-/// The Motion the settings name: the one place a playback's motion comes from, so a future
-/// in-memory source (a MOTION parameter) changes this function only. With `model` given, the
-/// motion is read with that model's kind of joints (Euler for a BVH model, quaternions otherwise)
-/// and must have its coordinates (names and count); the error names both and the first
-/// coordinate that differs. Without a motion file it is an empty motion of the model.
+/// The Motion the settings name (the `motion` parameter: a choreo.Motion, or a BVH file the
+/// kernel read). With `model` given, the motion is put on that model (sdk::MotionOnModel: Euler
+/// joints for a BVH model, quaternions otherwise) and must have its bodies; the error names both
+/// and the first coordinate that differs. Without a motion it is an empty motion of the model.
 sdk::Result<sdk::Motion> LoadPlaybackMotion(const PlaybackSettings& settings, sdk::Host& host);
-
-/// The first difference between the coordinates of two models, as "coordinate 7 is 'a' in X and
-/// 'b' in Y" (with the counts when they differ), or "" when names and counts agree.
-std::string CoordinateMismatch(const sdk::CharacterModel& a, std::string_view a_name,
-                               const sdk::CharacterModel& b, std::string_view b_name);
 
 class Playback final : public sdk::Simulator, public sdk::CharacterAbility {
  public:

@@ -320,6 +320,60 @@ Result<MomentumTrajectory> MomentumOf(const Motion& motion) {
   return out;
 }
 
+namespace {
+
+// "coordinate 7 is 'a' in the motion and 'b' in the character", or "" when they agree
+std::string FirstMismatch(const CharacterModel& motion, const CharacterModel& character) {
+  const std::vector<std::string> a = motion.CoordinateNames(), b = character.CoordinateNames();
+  const std::string counts = a.size() == b.size() ? ""
+                                                  : " (the motion has " + std::to_string(a.size()) +
+                                                        " coordinates, the character " +
+                                                        std::to_string(b.size()) + ")";
+  const size_t n = std::min(a.size(), b.size());
+  for (size_t i = 0; i < n; ++i) {
+    if (a[i] != b[i]) {
+      return "coordinate " + std::to_string(i) + " is '" + a[i] + "' in the motion and '" + b[i] +
+             "' in the character" + counts;
+    }
+  }
+  if (a.size() == b.size()) return "";
+  return "coordinate " + std::to_string(n) + " ('" + (a.size() > n ? a[n] : b[n]) +
+         "') is only in " + (a.size() > n ? "the motion" : "the character") + counts;
+}
+
+// The same bodies, each joint the same or its Euler ↔ quaternion counterpart.
+bool SameBodies(const CharacterModel& a, const CharacterModel& b) {
+  if (a.bodies.size() != b.bodies.size()) return false;
+  auto kind = [](JointType t) {
+    if (t == JointType::kEuler3) return JointType::kBall;
+    if (t == JointType::kFreeEuler) return JointType::kFree;
+    return t;
+  };
+  for (size_t i = 0; i < a.bodies.size(); ++i) {
+    if (a.bodies[i].name != b.bodies[i].name) return false;
+    if (kind(a.bodies[i].joint.type) != kind(b.bodies[i].joint.type)) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+Result<Motion> MotionOnModel(const Motion& motion, std::shared_ptr<const CharacterModel> model) {
+  if (!motion.model || !model) return Status::Error("a motion and a model are needed");
+  std::string mismatch = FirstMismatch(*motion.model, *model);
+  if (mismatch.empty()) {
+    Motion out = motion;
+    out.model = std::move(model);
+    return out;
+  }
+  if (!SameBodies(*motion.model, *model)) return Status::Error(mismatch);
+  // quaternions first (every joint of the motion on the manifold), then Euler where the
+  // character has it
+  Motion converted = ToEulerJoints(ToQuaternionJoints(motion), model);
+  converted.model = std::move(model);
+  return converted;
+}
+
 // ---- files ----
 
 std::string AnnotationPath(std::string_view motion_path) {

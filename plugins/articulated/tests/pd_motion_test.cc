@@ -166,7 +166,8 @@ TEST(PdMotion, AHingeAlongASineSettlesIntoTheForcedOscillatorsTrackingError) {
   settings.kp = kKp;
   settings.kd = kKd;
   settings.motion_end = PdMotionEnd::kHold;
-  PdController pd(settings, host, sine);
+  settings.motion = std::make_shared<const sdk::Motion>(sine);
+  PdController pd(settings, host);
   Tracking run(arm, pd, kDt, 0);
   ASSERT_TRUE(run.Prepare().ok());
   run.v[0] = kA * kOmega;  // start on the motion
@@ -218,8 +219,7 @@ TEST(PdMotion, TracksTheCmuWalkWithTheRootHeldOnTheMotionWithinTheMeasuredError)
   TestHost host(&character, kDt);
   PdSettings settings;
   settings.target = BodyRef();
-  settings.motion = path;
-  settings.motion_scale = kCmuUnit;
+  settings.motion = std::make_shared<const sdk::Motion>(motion);
   settings.root = PdRoot::kTrack;
   PdController pd(settings, host);
   int roots = 0;
@@ -277,7 +277,11 @@ TEST(PdMotion, AMotionOfAnotherSkeletonIsRefusedNamingTheControllerAndTheCoordin
   TestHost host(&character, 1e-3);
   PdSettings settings;
   settings.target = BodyRef();
-  settings.motion = path;
+  sdk::MotionReadOptions read;
+  read.scale = 0.01;
+  auto walk = sdk::ReadMotion(path, read);
+  ASSERT_TRUE(walk.ok()) << walk.status().message();
+  settings.motion = std::make_shared<const sdk::Motion>(walk.value());
   try {
     PdController pd(settings, host);
     ADD_FAILURE() << "a motion of another skeleton was accepted";

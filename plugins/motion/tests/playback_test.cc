@@ -106,7 +106,7 @@ double BodyError(const std::vector<Eigen::Vector3d>& motion_bodies, size_t bodie
   return worst;
 }
 
-sdk::Motion ReadOrSkip(const std::string& path, double scale) {
+sdk::Motion ReadTestMotion(const std::string& path, double scale) {
   sdk::MotionReadOptions options;
   options.scale = scale;
   auto motion = sdk::ReadMotion(path, options);
@@ -116,7 +116,7 @@ sdk::Motion ReadOrSkip(const std::string& path, double scale) {
 
 TEST(Playback, ReproducesTheCmuWalksBodyPositionsAtEveryFrameTime) {
   const std::string path = CmuPath();
-  const sdk::Motion motion = ReadOrSkip(path, kCmuUnit);
+  const sdk::Motion motion = ReadTestMotion(path, kCmuUnit);
   ASSERT_EQ(motion.frame_count(), 1247u);
   const size_t bodies = motion.model->bodies.size();
   const std::vector<Eigen::Vector3d> expected = sdk::BodyPositions(motion);
@@ -151,7 +151,7 @@ TEST(Playback, ReproducesTheCmuWalksBodyPositionsAtEveryFrameTime) {
 }
 
 TEST(Playback, TheOffsetMovesEveryBodyByExactlyThatTranslation) {
-  const sdk::Motion motion = ReadOrSkip(TestData("bvh/walk_small.bvh"), 0.01);
+  const sdk::Motion motion = ReadTestMotion(TestData("bvh/walk_small.bvh"), 0.01);
   ASSERT_GT(motion.frame_count(), 2u);
   const size_t bodies = motion.model->bodies.size();
   const std::vector<Eigen::Vector3d> expected = sdk::BodyPositions(motion);
@@ -186,7 +186,7 @@ TEST(Playback, TheOffsetMovesEveryBodyByExactlyThatTranslation) {
 }
 
 TEST(Playback, ALoopStartsAgainAtTheFirstFrameAndAHoldKeepsTheLastAtRest) {
-  const sdk::Motion motion = ReadOrSkip(TestData("bvh/walk_small.bvh"), 0.01);
+  const sdk::Motion motion = ReadTestMotion(TestData("bvh/walk_small.bvh"), 0.01);
   const size_t n = motion.frame_count();
   ASSERT_GT(n, 4u);
   const size_t bodies = motion.model->bodies.size();
@@ -227,7 +227,7 @@ TEST(Playback, ALoopStartsAgainAtTheFirstFrameAndAHoldKeepsTheLastAtRest) {
 }
 
 TEST(Playback, QTargetAndSetPoseOverrideTheMotionAndHandBack) {
-  const sdk::Motion motion = ReadOrSkip(TestData("bvh/walk_small.bvh"), 0.01);
+  const sdk::Motion motion = ReadTestMotion(TestData("bvh/walk_small.bvh"), 0.01);
   const size_t bodies = motion.model->bodies.size();
   const std::vector<Eigen::Vector3d> expected = sdk::BodyPositions(motion);
   const double dt = 1.0 / motion.fps;
@@ -277,7 +277,7 @@ TEST(Playback, QTargetAndSetPoseOverrideTheMotionAndHandBack) {
 TEST(Playback, TheContactProbeFollowsTheHeightAndSpeedThresholds) {
   // frame 0 of the small walk, lifted so that its lowest contact sphere touches z = 0, slid
   // along x at a constant speed: every point moves at that speed, and each one's height is known
-  const sdk::Motion walk = ReadOrSkip(TestData("bvh/walk_small.bvh"), 0.01);
+  const sdk::Motion walk = ReadTestMotion(TestData("bvh/walk_small.bvh"), 0.01);
   const sdk::CharacterModel& model = *walk.model;
   ASSERT_EQ(model.bodies[0].joint.type, sdk::JointType::kFree);
   ASSERT_GT(model.contacts.size(), 2u);
@@ -333,7 +333,8 @@ TEST(Playback, WithoutAMotionItHoldsTheModelsNeutralPose) {
 TEST(Playback, AMotionThatDoesNotFitTheNamedModelIsRefusedNamingBoth) {
   TestHost host(0.01);
   PlaybackSettings settings;
-  settings.motion = TestData("bvh/walk_small.bvh");
+  settings.motion =
+      std::make_shared<const sdk::Motion>(ReadTestMotion(TestData("bvh/walk_small.bvh"), 0.01));
   settings.model = "human";
   auto motion = LoadPlaybackMotion(settings, host);
   ASSERT_FALSE(motion.ok());
@@ -345,8 +346,9 @@ TEST(Playback, AMotionThatDoesNotFitTheNamedModelIsRefusedNamingBoth) {
   EXPECT_NE(m.find("coordinate 0"), std::string::npos) << m;
   EXPECT_NE(m.find("coordinates"), std::string::npos) << m;  // the counts differ too
 
-  // the same skeleton as a model (Euler joints, as a .bvh model loads) fits
-  settings.model = settings.motion;
+  // the same skeleton as a model (Euler joints, as a .bvh model loads) fits: the quaternion
+  // motion is converted onto it
+  settings.model = TestData("bvh/walk_small.bvh");
   auto fits = LoadPlaybackMotion(settings, host);
   ASSERT_TRUE(fits.ok()) << fits.status().message();
   EXPECT_EQ(fits.value().model->bodies[0].joint.type, sdk::JointType::kFreeEuler);

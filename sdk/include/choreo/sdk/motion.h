@@ -106,6 +106,14 @@ struct MomentumTrajectory {
 };
 CHOREO_SDK_API Result<MomentumTrajectory> MomentumOf(const Motion& motion);
 
+/// `motion` expressed on `model` (a character simulator's): when the coordinates are the same, the
+/// same frames on `model`; when the bodies are the same but one has Euler joints where the other
+/// has quaternions (euler3 ↔ ball, free_euler ↔ free), converted frame by frame; otherwise an
+/// error naming the first coordinate that differs (and the counts), for the caller to prefix
+/// with the objects involved.
+CHOREO_SDK_API Result<Motion> MotionOnModel(const Motion& motion,
+                                            std::shared_ptr<const CharacterModel> model);
+
 // ---- files ----
 
 /// The annotation file kept beside a motion file: "walk.bvh" → "walk.annotations.json".
