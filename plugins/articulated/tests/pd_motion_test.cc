@@ -207,7 +207,8 @@ TEST(PdMotion, TracksTheCmuWalkWithTheRootHeldOnTheMotionWithinTheMeasuredError)
   // is unstable at any step even under the PD's per-joint clamp kp <= I/(4 dt^2) (measured: NaN
   // within 0.1 s at dt = 1e-3, 2e-4 and 1e-4). A rotor inertia (armature) of 0.02 kg*m^2 on
   // every joint stands in for the segment inertias those bodies lack (it still blows up at
-  // 0.003); de Leva bodies for the skeleton (issue item 4) should make it unnecessary. The
+  // 0.003). De Leva bodies (sdk::ApplyDeLevaBodies, 75 kg) do not make it unnecessary: with them
+  // and an armature of 0 or 0.002 the tracking diverged (NaN) within the 3 s as well. The
   // character choreo.articulated.character builds from a .bvh file is worse off: its Euler joints
   // (a middle angle of 70-76 degrees in tests/data/bvh/walk_small.bvh) make the mass matrix
   // nearly singular, and the PD blew up within 0.01 s along that walk at every gain tried (kp 1
