@@ -9,15 +9,6 @@
 
 namespace choreo::articulated {
 
-namespace {
-
-// the motion's file, or what it is when it was made in memory
-std::string MotionName(const sdk::Motion& m) {
-  return m.source.empty() ? "a motion of " + std::to_string(m.frame_count()) + " frames" : m.source;
-}
-
-}  // namespace
-
 sdk::FieldList<PdSettings> PdSettings::Fields() {
   using S = PdSettings;
   return sdk::Fields<S>(
@@ -92,7 +83,7 @@ PdController::PdController(const PdSettings& settings, sdk::Host& host)
 }
 
 void PdController::UseMotion(const sdk::Motion& motion) {
-  const std::string name = MotionName(motion);
+  const std::string name = motion.Describe();
   if (!motion.model || motion.frame_count() == 0) {
     throw sdk::Error("parameter 'motion' = '" + name + "' has no frames");
   }

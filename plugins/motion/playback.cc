@@ -24,11 +24,6 @@ std::string Trim(std::string_view s) {
   return std::string(s.substr(b, e - b + 1));
 }
 
-// the motion's file, or what it is when it was made in memory
-std::string MotionName(const sdk::Motion& m) {
-  return m.source.empty() ? "a motion of " + std::to_string(m.frame_count()) + " frames" : m.source;
-}
-
 sdk::Motion LoadOrThrow(const PlaybackSettings& settings, sdk::Host& host) {
   auto motion = LoadPlaybackMotion(settings, host);
   if (!motion.ok()) throw sdk::Error(motion.status().message());
@@ -96,7 +91,7 @@ sdk::Result<sdk::Motion> LoadPlaybackMotion(const PlaybackSettings& settings, sd
   if (!on.ok()) {
     return sdk::Status::Error("parameter 'model' = '" + settings.model +
                               "' does not fit parameter 'motion' = '" +
-                              MotionName(*settings.motion) + "': " + on.status().message() +
+                              settings.motion->Describe() + "': " + on.status().message() +
                               "\nhint: leave 'model' empty to show the motion's own skeleton");
   }
   return on;
@@ -105,7 +100,7 @@ sdk::Result<sdk::Motion> LoadPlaybackMotion(const PlaybackSettings& settings, sd
 Playback::Playback(const PlaybackSettings& settings, sdk::Host& host)
     : Playback(LoadOrThrow(settings, host), settings, host.TimeStep()) {
   description_ = "playback character '" + host.Name() + "'" +
-                 (settings.motion ? " (motion '" + MotionName(*settings.motion) + "')" : "");
+                 (settings.motion ? " (motion '" + settings.motion->Describe() + "')" : "");
 }
 
 Playback::Playback(sdk::Motion motion, const PlaybackSettings& settings, double dt)

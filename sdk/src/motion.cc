@@ -84,6 +84,10 @@ Motion::Motion(std::shared_ptr<const CharacterModel> model_in, double fps_in, si
   }
 }
 
+std::string Motion::Describe() const {
+  return source.empty() ? "a motion of " + std::to_string(frame_count()) + " frames" : source;
+}
+
 double Motion::duration() const {
   const size_t n = frame_count();
   return n < 2 ? 0.0 : static_cast<double>(n - 1) / fps;

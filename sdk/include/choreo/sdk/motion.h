@@ -53,6 +53,8 @@ struct CHOREO_SDK_API Motion {
   double duration() const;
   const double* frame(size_t i) const { return q.data() + i * static_cast<size_t>(nq()); }
   double* frame(size_t i) { return q.data() + i * static_cast<size_t>(nq()); }
+  /// How messages name it: its file, or "a motion of N frames" when it was made in memory.
+  std::string Describe() const;
   /// Frame i as a vector (a copy).
   Eigen::VectorXd FrameVector(size_t i) const;
   /// The configuration at time t (s from the first frame), interpolated on the manifold between
