@@ -36,14 +36,11 @@ SIDES = (("left", "_l", "tab:blue"), ("right", "_r", "tab:orange"))
 
 def foot_of(plants, suffix):
     """The detector's key for one side's foot (LeftAnkle, LeftFoot, foot_l, ...)."""
+    word = "left" if suffix == "_l" else "right"
     for name in plants:
-        low = name.lower()
-        if (suffix == "_l" and (low.startswith("left") or low.startswith("l") or low.endswith("_l"))
-                and not low.startswith("r")):
+        if word in name.lower() or name.lower().endswith(suffix):
             return name
-        if suffix == "_r" and (low.startswith("right") or low.startswith("r") or low.endswith("_r")):
-            return name
-    raise SystemExit(f"motion_plots.py: no {suffix} foot among the detected effectors {list(plants)}")
+    raise SystemExit(f"motion_plots.py: no {word} foot among the detected effectors {list(plants)}")
 
 
 def merge(intervals, gap=1):

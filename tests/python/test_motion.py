@@ -147,6 +147,15 @@ class CaptureTest(TempDirMixin, unittest.TestCase):
         err = np.abs(back.body_positions() - w.body_positions()).max()
         self.assertLessEqual(err, 1e-9)
         self.assertEqual(back.annotations, marks)
+        # the annotation file is meant to be edited by hand: an edit shows on the next read
+        notes = os.path.join(self.tmp, "walk.annotations.json")
+        with open(notes) as f:
+            saved = json.load(f)
+        self.assertEqual(saved["version"], 1)
+        saved["annotations"][0]["last"] = 55
+        with open(notes, "w") as f:
+            json.dump(saved, f)
+        self.assertEqual(choreo.read_bvh(path, scale=CMU_UNIT).annotations[0]["last"], 55)
 
     def test_de_leva_bodies_total_mass_and_centre_of_mass_height(self):
         walk = read_cmu(body="de_leva", mass=75)
@@ -169,7 +178,8 @@ class CaptureTest(TempDirMixin, unittest.TestCase):
         bottom, top = lowest.min(), (2.0 * centre_z - lowest).max()
         standing = top - bottom
         ratio = (neutral.center_of_mass()[0, 2] - bottom) / standing
-        self.assertAlmostEqual(standing, 1.410, delta=0.005)  # docs/techniques/inverse_kinematics.md
+        # 1.410 m and 0.582 in docs/techniques/inverse_kinematics.md §3
+        self.assertAlmostEqual(standing, 1.410, delta=0.005)
         self.assertGreaterEqual(ratio, 0.53)
         self.assertLessEqual(ratio, 0.59)
         # 75 kg scales every segment: 60 kg gives 0.8 of each body's mass
@@ -245,7 +255,7 @@ class PlantsAndIkTest(unittest.TestCase):
             # a point under the ball of each foot, off the body origin
             feet = [("foot_l", (0.12, 0.0, -0.05)), ("foot_r", (0.12, 0.0, -0.05))]
             made = single_pose(model, goal).point_positions(feet)[0]
-            targets = [{"body": b, "point": p, "position": made[i]} for i, (b, p) in enumerate(feet)]
+            targets = [{"body": b, "point": p, "position": x} for (b, p), x in zip(feet, made)]
             q, report = choreo.ik(model, None, targets=targets)
             self.assertTrue(report["converged"], f"trial {trial}: {report}")
             self.assertTrue(report["reachable"])
@@ -358,8 +368,9 @@ class MotionBadInputTest(TempDirMixin, unittest.TestCase):
     def test_a_pd_motion_of_another_skeleton_names_the_file_and_the_character(self):
         world = choreo.World(dt=1e-3, ground=None)
         body = world.add("choreo.articulated.character", name="human", model="human")
-        with self.assertRaisesRegex(choreo.SceneError, r"parameter 'motion' = '[^']*cmu_131_02\.bvh'"
-                                    r" does not fit character 'human'.*PD controller 'pd'"):
+        with self.assertRaisesRegex(choreo.SceneError,
+                                    r"parameter 'motion' = '[^']*cmu_131_02\.bvh' does not fit "
+                                    r"character 'human'.*PD controller 'pd'"):
             world.add("choreo.articulated.pd", name="pd", target=body, motion=CMU,
                       motion_scale=CMU_UNIT)
             world.step(1)
