@@ -348,8 +348,9 @@ class MotionBadInputTest(TempDirMixin, unittest.TestCase):
         with self.assertRaises(choreo.MotionError) as caught:
             choreo.read_bvh(path, body="de_leva", mass=75)
         message = str(caught.exception)
-        self.assertIn("Tentacle", message)
-        self.assertRegex(message, r"odd\.bvh|odd")
+        self.assertIn(f"de Leva bodies for character 'odd' ({path})", message)
+        self.assertIn("1 body is in no segment: Tentacle", message)
+        self.assertIn("give a mapping from each segment to its bodies", message)
         # reading it without bodies still works
         self.assertIn("Tentacle", choreo.read_bvh(path).model.body_names)
 
@@ -382,7 +383,10 @@ class MotionBadInputTest(TempDirMixin, unittest.TestCase):
             choreo.filter("choreo.motion.resample", walk, progress=False, fsp=30)
 
     def test_an_ik_target_naming_an_unknown_body_lists_the_bodies(self):
-        with self.assertRaisesRegex(choreo.SceneError, r"'foot_left'.*did you mean 'foot_l'"):
+        with self.assertRaisesRegex(choreo.SceneError, r"(?s)inverse kinematics on character 'human': 1 bad target:.*"
+                                    r"IK target 0: body 'foot_left' is not a body of character "
+                                    r"'human'; did you mean 'foot_l'\? The bodies of character "
+                                    r"'human' are: pelvis, "):
             choreo.ik("human", None, targets=[{"body": "foot_left", "position": (0.1, 0.1, 0.0)}])
 
     def test_a_type_id_that_is_not_a_filter_lists_the_filters(self):
