@@ -384,8 +384,8 @@ class MotionBadInputTest(TempDirMixin, unittest.TestCase):
 
     def test_an_ik_target_naming_an_unknown_body_lists_the_bodies(self):
         with self.assertRaisesRegex(choreo.SceneError, r"(?s)inverse kinematics on character "
-                                    r"'human': 1 bad target:.*IK target 0: body 'foot_left' is not a body of character "
-                                    r"'human'; did you mean 'foot_l'\? The bodies of character "
+                                    r"'human': 1 bad target:.*IK target 0: body 'foot_left' is "
+                                    r"not a body of character 'human'; did you mean 'foot_l'\? The bodies of character "
                                     r"'human' are: pelvis, "):
             choreo.ik("human", None, targets=[{"body": "foot_left", "position": (0.1, 0.1, 0.0)}])
 
