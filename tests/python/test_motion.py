@@ -383,10 +383,10 @@ class MotionBadInputTest(TempDirMixin, unittest.TestCase):
             choreo.filter("choreo.motion.resample", walk, progress=False, fsp=30)
 
     def test_an_ik_target_naming_an_unknown_body_lists_the_bodies(self):
-        with self.assertRaisesRegex(choreo.SceneError, r"(?s)inverse kinematics on character "
-                                    r"'human': 1 bad target:.*IK target 0: body 'foot_left' is "
-                                    r"not a body of character 'human'; did you mean 'foot_l'\? The bodies of character "
-                                    r"'human' are: pelvis, "):
+        expected = (r"(?s)inverse kinematics on character 'human': 1 bad target:.*"
+                    r"IK target 0: body 'foot_left' is not a body of character 'human'; "
+                    r"did you mean 'foot_l'\? The bodies of character 'human' are: pelvis, ")
+        with self.assertRaisesRegex(choreo.SceneError, expected):
             choreo.ik("human", None, targets=[{"body": "foot_left", "position": (0.1, 0.1, 0.0)}])
 
     def test_a_type_id_that_is_not_a_filter_lists_the_filters(self):
