@@ -168,7 +168,7 @@ class CaptureTest(TempDirMixin, unittest.TestCase):
         # from forward kinematics, so its top is 2 * centre - lowest.
         neutral = single_pose(walk.model, walk.model.neutral_q())
         world = choreo.World(dt=1.0 / 120.0, ground=None)
-        player = world.add("choreo.motion.playback", name="p", motion=CMU, scale=CMU_UNIT)
+        player = world.add("choreo.motion.playback", name="p", motion=read_cmu())
         world.step(1)
         world.get(player).set_pose(*walk.model.neutral_q())
         world.step(1)
@@ -360,8 +360,7 @@ class MotionBadInputTest(TempDirMixin, unittest.TestCase):
         world = choreo.World(dt=0.01, ground=None)
         with self.assertRaisesRegex(choreo.SceneError, r"parameter 'model' = 'human' does not fit "
                                     r"parameter 'motion' = '[^']*cmu_131_02\.bvh'.*coordinate 0"):
-            world.add("choreo.motion.playback", name="wrong", motion=CMU, scale=CMU_UNIT,
-                      model="human")
+            world.add("choreo.motion.playback", name="wrong", motion=read_cmu(), model="human")
             world.step(1)
 
     @unittest.skipUnless(has("choreo.articulated.pd") and os.path.exists(CMU),
@@ -369,17 +368,19 @@ class MotionBadInputTest(TempDirMixin, unittest.TestCase):
     def test_a_pd_motion_of_another_skeleton_names_the_file_and_the_character(self):
         world = choreo.World(dt=1e-3, ground=None)
         body = world.add("choreo.articulated.character", name="human", model="human")
-        with self.assertRaisesRegex(choreo.SceneError,
-                                    r"parameter 'motion' = '[^']*cmu_131_02\.bvh' does not fit "
-                                    r"character 'human'.*PD controller 'pd'"):
-            world.add("choreo.articulated.pd", name="pd", target=body, motion=CMU,
-                      motion_scale=CMU_UNIT)
+        expected = (r"parameter 'motion' = '[^']*cmu_131_02\.bvh' does not fit character 'human' "
+                    r"\(model 'human'\) that PD controller 'pd' drives: coordinate 0 is 'Hips:x' "
+                    r"in the motion and 'root:x' in the character \(the motion has 127 "
+                    r"coordinates, the character 54\)")
+        with self.assertRaisesRegex(choreo.SceneError, expected):
+            world.add("choreo.articulated.pd", name="pd", target=body, motion=read_cmu())
             world.step(1)
 
     @unittest.skipUnless(has("choreo.motion.resample"), "the resample filter is not built")
     def test_a_filter_parameter_typo_names_the_nearest_parameter(self):
         walk = choreo.walk("forward", duration=0.5)
-        with self.assertRaisesRegex(choreo.SceneError, r"fsp.*did you mean 'fps'"):
+        with self.assertRaisesRegex(choreo.SceneError, r"(?s)'choreo\.motion\.resample'.*"
+                                    r"unknown parameter 'fsp'; did you mean 'fps'\?"):
             choreo.filter("choreo.motion.resample", walk, progress=False, fsp=30)
 
     def test_an_ik_target_naming_an_unknown_body_lists_the_bodies(self):
