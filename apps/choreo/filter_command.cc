@@ -9,7 +9,6 @@
 
 #include "choreo/core/detached.h"
 #include "choreo/core/param_validation.h"
-#include "choreo/sdk/kinematics.h"
 #include "choreo/sdk/motion.h"
 #include "commands.h"
 
@@ -20,19 +19,6 @@ namespace {
 std::atomic<bool> g_interrupted{false};
 
 void OnInterrupt(int) { g_interrupted = true; }
-
-// Height of the neutral pose (highest body origin above the lowest), m.
-double StandingHeight(const sdk::CharacterModel& model) {
-  sdk::Kinematics<double> kin;
-  const Eigen::VectorXd q = model.NeutralQ();
-  sdk::ForwardKinematics(model, q.data(), kin);
-  double lo = INFINITY, hi = -INFINITY;
-  for (const auto& pose : kin.body) {
-    lo = std::min(lo, pose.p.z());
-    hi = std::max(hi, pose.p.z());
-  }
-  return kin.body.empty() ? 0.0 : hi - lo;
-}
 
 }  // namespace
 
@@ -76,7 +62,7 @@ int FilterCommand(const Args& args) {
     std::cerr << "error: " << motion.status().message() << "\n";
     return 1;
   }
-  const double height = StandingHeight(*motion.value().model);
+  const double height = sdk::StandingHeight(*motion.value().model);
   if (height < 0.3 || height > 3.0) {
     std::cerr << "warning: " << in << ": the skeleton stands " << height << " m tall with --scale "
               << scale << ", outside 0.3–3 m; is the file in centimetres (--scale 0.01), or CMU "

@@ -231,6 +231,8 @@ void BindMotion(py::module_& m) {
       .def_property_readonly("nq", [](const PyModel& s) { return s.model->nq; })
       .def_property_readonly("nv", [](const PyModel& s) { return s.model->nv; })
       .def_property_readonly("total_mass", [](const PyModel& s) { return s.model->TotalMass(); })
+      .def_property_readonly("standing_height",
+                             [](const PyModel& s) { return sdk::StandingHeight(*s.model); })
       .def_property_readonly("coordinate_names",
                              [](const PyModel& s) { return s.model->CoordinateNames(); })
       .def_property_readonly("body_names",

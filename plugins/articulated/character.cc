@@ -162,17 +162,7 @@ void ArticulatedCharacter::InitState(sdk::StateView state) const {
 }
 
 std::vector<sdk::CommandSlot> ArticulatedCharacter::CommandSlots() const {
-  std::vector<sdk::CommandSlot> slots = {
-      {"torque", model_.nv, true, 0.0,
-       "Joint torques (N·m, or N on prismatic joints), one per velocity; the root's are "
-       "ignored."}};
-  if (!root_velocities_.empty()) {
-    slots.push_back({"root_force", static_cast<int32_t>(root_velocities_.size()), true, 0.0,
-                     "Generalised forces on the root's velocities (a free root: world force in "
-                     "N, then body-frame torque in N·m): a hand of god for tracking, not a joint "
-                     "torque."});
-  }
-  return slots;
+  return sdk::CharacterCommandSlots(model_);
 }
 
 sdk::Status ArticulatedCharacter::Prepare(sdk::PrepareContext& scene) {

@@ -149,16 +149,7 @@ void MujocoCharacter::InitState(sdk::StateView state) const {
 }
 
 std::vector<sdk::CommandSlot> MujocoCharacter::CommandSlots() const {
-  std::vector<sdk::CommandSlot> slots = {
-      {"torque", model_.nv, true, 0.0,
-       "Joint torques (N·m / N), one per velocity; root velocities are ignored."}};
-  if (!root_velocities_.empty()) {
-    slots.push_back({"root_force", static_cast<int32_t>(root_velocities_.size()), true, 0.0,
-                     "Generalised forces on the root's velocities (a free root: world force in "
-                     "N, then body-frame torque in N·m): a hand of god for tracking, not a joint "
-                     "torque."});
-  }
-  return slots;
+  return sdk::CharacterCommandSlots(model_);
 }
 
 void MujocoCharacter::DescribeInterface(sdk::Interface& out) {

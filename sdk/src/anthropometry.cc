@@ -11,16 +11,12 @@
 #include <sstream>
 
 #include "choreo/sdk/kinematics.h"
+#include "number_text.h"
 
 namespace choreo::sdk {
 namespace {
 
-std::string Num(double x) {
-  std::ostringstream s;
-  s.precision(6);
-  s << x;
-  return s.str();
-}
+using detail::Num;
 
 // ---- de Leva (1996) Table 4 ----
 //

@@ -11,15 +11,19 @@
 #include <charconv>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <sstream>
 
 #include "choreo/sdk/host.h"
+#include "number_text.h"
 
 namespace choreo::sdk {
 
 namespace {
+
+using detail::Num;
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kDegToRad = kPi / 180.0;
@@ -70,13 +74,6 @@ std::string FormatShortest(double x) {
   char buf[64];
   const auto r = std::to_chars(buf, buf + sizeof(buf), x);
   return std::string(buf, r.ptr);
-}
-
-std::string Num(double x) {
-  std::ostringstream s;
-  s.precision(6);
-  s << x + 0.0;  // -0 prints as 0
-  return s.str();
 }
 
 std::string Vec(const Eigen::Vector3d& v) {
@@ -1240,9 +1237,7 @@ Result<CharacterModel> LoadCharacter(Host& host, std::string_view model) {
       return Status::Error("model '" + value + "': " + character.status().message());
     CharacterModel out = *character.value().model;
     // the name is the file's stem: ".../walk.bvh" → "walk"
-    const size_t slash = value.find_last_of("/\\");
-    out.name = value.substr(slash == std::string::npos ? 0 : slash + 1);
-    out.name = out.name.substr(0, out.name.size() - 4);
+    out.name = std::filesystem::path(value).stem().string();
     out.source = value;
     if (Status s = out.Validate(); !s.ok()) return s;
     return out;

@@ -10,6 +10,8 @@
 #include "choreo/sdk/host.h"
 #include "choreo/sdk/manifold.h"
 
+#include "number_text.h"
+
 namespace choreo::sdk {
 
 std::string_view JointTypeName(JointType type) {
@@ -53,12 +55,7 @@ int JointNv(JointType type) {
 
 namespace {
 
-std::string Num(double x) {
-  std::ostringstream s;
-  s.precision(6);
-  s << x;
-  return s.str();
-}
+using detail::Num;
 
 bool HasQuaternion(JointType t) { return t == JointType::kBall || t == JointType::kFree; }
 

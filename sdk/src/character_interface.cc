@@ -40,6 +40,22 @@ std::string LengthError(const char* what, size_t got, int want, const CharacterM
 
 }  // namespace
 
+std::vector<CommandSlot> CharacterCommandSlots(const CharacterModel& model) {
+  std::vector<CommandSlot> slots = {
+      {"torque", model.nv, true, 0.0,
+       "Joint torques (N·m, or N on prismatic joints), one per velocity; the root's are "
+       "ignored."}};
+  int32_t roots = 0;
+  for (bool u : model.UnactuatedVelocities()) roots += u ? 1 : 0;
+  if (roots > 0) {
+    slots.push_back({"root_force", roots, true, 0.0,
+                     "Generalised forces on the root's velocities (a free root: world force in "
+                     "N, then body-frame torque in N·m): a hand of god for tracking, not a joint "
+                     "torque."});
+  }
+  return slots;
+}
+
 void AddCharacterInterface(const CharacterModel& model, Interface& out) {
   const CharacterModel* m = &model;
   Put(out.probes, Probe{"linear_momentum", "Linear momentum (3, kg·m/s).",

@@ -11,18 +11,14 @@
 
 #include "choreo/sdk/bvh.h"
 #include "choreo/sdk/manifold.h"
+#include "number_text.h"
 
 namespace choreo::sdk {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using detail::Num;
 
-std::string Num(double x) {
-  std::ostringstream s;
-  s.precision(6);
-  s << x;
-  return s.str();
-}
+constexpr double kPi = 3.14159265358979323846;
 
 // ---- names ----
 

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -13,20 +14,16 @@
 #include "choreo/sdk/assert.h"
 #include "choreo/sdk/bvh.h"
 #include "choreo/sdk/kinematics.h"
+#include "number_text.h"
 
 namespace choreo::sdk {
 
 namespace {
 
+std::string Num(double v) { return detail::Num(v, 10); }
+
 std::string Who(const Motion& m) {
   return m.source.empty() ? "motion" : "motion '" + m.source + "'";
-}
-
-std::string Num(double v) {
-  std::ostringstream s;
-  s.precision(10);
-  s << v;
-  return s.str();
 }
 
 // Annotations of frames [first, first + count), shifted to start at 0; those outside are dropped.
@@ -294,13 +291,37 @@ std::vector<Eigen::Vector3d> PointPositions(const Motion& motion, const std::vec
   return out;
 }
 
-Result<std::vector<Eigen::Vector3d>> CenterOfMassTrajectory(const Motion& motion) {
+double StandingHeight(const CharacterModel& model) {
+  if (model.bodies.empty()) return 0.0;
+  Kinematics<double> kin;
+  const Eigen::VectorXd q = model.NeutralQ();
+  ForwardKinematics(model, q.data(), kin);
+  double lo = kin.body[0].p.z(), hi = lo;
+  for (const Pose<double>& pose : kin.body) {
+    lo = std::min(lo, pose.p.z());
+    hi = std::max(hi, pose.p.z());
+  }
+  return hi - lo;
+}
+
+namespace {
+
+// The centre of mass and the momenta need a model with mass.
+Status NeedsMass(const Motion& motion, const char* what) {
   if (!motion.model) return Status::Error(Who(motion) + " has no character model");
   if (!(motion.model->TotalMass() > 0.0)) {
-    return Status::Error("centre of mass of " + Who(motion) + ": character '" + motion.model->name +
+    return Status::Error(std::string(what) + " of " + Who(motion) + ": character '" +
+                         motion.model->name +
                          "' has no mass (a BVH skeleton needs bodies: read it with "
                          "body=\"de_leva\")");
   }
+  return Status::Ok();
+}
+
+}  // namespace
+
+Result<std::vector<Eigen::Vector3d>> CenterOfMassTrajectory(const Motion& motion) {
+  if (Status s = NeedsMass(motion, "centre of mass"); !s.ok()) return s;
   std::vector<Eigen::Vector3d> out;
   out.reserve(motion.frame_count());
   ForEachFramePose(motion, [&](size_t, const Kinematics<double>& kin) {
@@ -310,8 +331,7 @@ Result<std::vector<Eigen::Vector3d>> CenterOfMassTrajectory(const Motion& motion
 }
 
 Result<MomentumTrajectory> MomentumOf(const Motion& motion) {
-  Result<std::vector<Eigen::Vector3d>> com = CenterOfMassTrajectory(motion);
-  if (!com.ok()) return com.status();
+  if (Status s = NeedsMass(motion, "momentum"); !s.ok()) return s;
   const std::vector<double> v = Velocities(motion);
   const size_t nv = static_cast<size_t>(motion.model->nv);
   MomentumTrajectory out;
@@ -381,11 +401,7 @@ Result<Motion> MotionOnModel(const Motion& motion, std::shared_ptr<const Charact
 // ---- files ----
 
 std::string AnnotationPath(std::string_view motion_path) {
-  std::string p(motion_path);
-  const size_t slash = p.find_last_of("/\\");
-  const size_t dot = p.find_last_of('.');
-  if (dot != std::string::npos && (slash == std::string::npos || dot > slash)) p.resize(dot);
-  return p + ".annotations.json";
+  return std::filesystem::path(motion_path).replace_extension(".annotations.json").string();
 }
 
 Status WriteAnnotations(const Motion& motion, const std::string& path) {
@@ -481,11 +497,7 @@ Result<Motion> ReadMotion(const std::string& path, const MotionReadOptions& opti
   {
     // the model's name is the file's stem, its source the file
     auto model = std::make_shared<CharacterModel>(*out.model);
-    const size_t slash = path.find_last_of("/\\");
-    std::string stem = path.substr(slash == std::string::npos ? 0 : slash + 1);
-    const size_t dot = stem.find_last_of('.');
-    if (dot != std::string::npos) stem.resize(dot);
-    model->name = stem;
+    model->name = std::filesystem::path(path).stem().string();
     model->source = path;
     out.model = std::move(model);
   }

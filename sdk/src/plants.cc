@@ -12,10 +12,13 @@
 #include <sstream>
 
 #include "choreo/sdk/kinematics.h"
+#include "number_text.h"
 
 namespace choreo::sdk {
 
 namespace {
+
+using detail::Num;
 
 // the virtual heel of digest 003 §8: 0.07 m below the ankle and 0.05 m behind it
 constexpr double kHeelDown = 0.07, kHeelBack = 0.05;
@@ -206,13 +209,6 @@ std::vector<PlantInterval> DropShort(std::vector<PlantInterval> in, int min_fram
                      [&](const PlantInterval& r) { return r.second - r.first + 1 < min_frames; }),
       in.end());
   return in;
-}
-
-std::string Num(double x) {
-  std::ostringstream s;
-  s.precision(6);
-  s << x;
-  return s.str();
 }
 
 }  // namespace

@@ -36,15 +36,8 @@ _UNITS = (
 )
 
 
-def standing_height(model):
-    """Height of the neutral pose: the highest body origin above the lowest (m)."""
-    pose = Motion(model, 30.0, 1)
-    z = pose.body_positions()[0, :, 2]
-    return float(z.max() - z.min())
-
-
 def _check_height(path, model, scale):
-    h = standing_height(model)
+    h = model.standing_height
     if 0.3 <= h <= 3.0:
         return
     file_height = h / scale

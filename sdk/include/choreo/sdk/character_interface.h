@@ -66,6 +66,11 @@ CHOREO_SDK_API Status InitialCharacterState(const CharacterModel& model,
 /// `model` must outlive the interface. `q`, `qdot`, `center_of_mass` and the momenta are recorded.
 CHOREO_SDK_API void AddCharacterInterface(const CharacterModel& model, Interface& out);
 
+/// The command slots of a physical character engine: the additive `torque` (nv) and, when the
+/// model has a free root, the additive `root_force` on the root's velocities (its
+/// UnactuatedVelocities, in order), a hand of god for tracking.
+CHOREO_SDK_API std::vector<CommandSlot> CharacterCommandSlots(const CharacterModel& model);
+
 /// Draws the character's shapes (or, for bodies without shapes, a capsule to each child) at q.
 CHOREO_SDK_API void DrawCharacter(const CharacterModel& model, const double* q, const Color& color,
                                   DrawList& out);

@@ -100,6 +100,9 @@ CHOREO_SDK_API std::vector<Eigen::Vector3d> PointPositions(
     const Motion& motion, const std::vector<int>& body, const std::vector<Eigen::Vector3d>& local);
 /// The centre of mass per frame (the model's masses; an error when the total mass is zero).
 CHOREO_SDK_API Result<std::vector<Eigen::Vector3d>> CenterOfMassTrajectory(const Motion& motion);
+/// The height of the model's neutral pose: its highest body origin above its lowest, m (what a
+/// unit check of a skeleton read from a file compares with a person's 0.3–3 m).
+CHOREO_SDK_API double StandingHeight(const CharacterModel& model);
 /// Linear momentum (kg·m/s) and angular momentum about the centre of mass (kg·m²/s) per frame,
 /// from Velocities(); an error when the total mass is zero.
 struct MomentumTrajectory {
