@@ -23,6 +23,7 @@ add_library(choreo_sdk SHARED src/sdk.cc
   src/character.cc            # CharacterModel validation and layout
   src/character_interface.cc  # the probes and actions every character simulator shares
   src/dynamics.cc             # double instantiations of dynamics.h
+  src/force_source.cc         # forces at a hypothetical state: AddGeneralizedForce
   src/ik.cc                   # damped least-squares and two-bone inverse kinematics
   src/kinematics.cc           # double instantiations of kinematics.h
   src/motion.cc               # sdk::Motion: operations, annotation files, ReadMotion/WriteMotion
