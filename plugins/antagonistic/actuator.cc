@@ -1,11 +1,10 @@
 // choreo.antagonistic.actuator (see actuator.h).
 #include "actuator.h"
 
+#include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
 #include <sstream>
-
-#include <Eigen/Cholesky>
 
 #include "choreo/sdk/kinematics.h"
 
@@ -132,8 +131,10 @@ sdk::FieldList<ActuatorSettings> ActuatorSettings::Fields() {
 
 std::string ActuatorController::DampingText() const {
   switch (settings_.damping_mode) {
-    case DampingMode::kPaper: return "damping_mode=paper (k_d = 0.1 s * K)";
-    case DampingMode::kRatio: return "damping_mode=ratio (k_d = " + Num(settings_.damping) + " s * K)";
+    case DampingMode::kPaper:
+      return "damping_mode=paper (k_d = 0.1 s * K)";
+    case DampingMode::kRatio:
+      return "damping_mode=ratio (k_d = " + Num(settings_.damping) + " s * K)";
     case DampingMode::kZeta:
       return "damping_mode=zeta (k_d = 2 * " + Num(settings_.damping) + " * sqrt(K I))";
     case DampingMode::kAbsolute:
@@ -162,9 +163,11 @@ std::vector<double> ActuatorController::PerDof(const std::vector<double>& values
 void ActuatorController::CheckAngle(size_t d, double angle, const std::string& where) const {
   const Dof& dof = dofs_->dofs()[d];
   if (!(angle > dof.set_points.low && angle < dof.set_points.high)) {
-    throw sdk::Error(who_ + ": " + where + " of DOF '" + dof.name + "' = " + Num(angle) +
-                     " rad (" + Deg(angle) + ") is outside the open interval between its set "
-                     "points (" + Num(dof.set_points.low) + ", " + Num(dof.set_points.high) +
+    throw sdk::Error(who_ + ": " + where + " of DOF '" + dof.name + "' = " + Num(angle) + " rad (" +
+                     Deg(angle) +
+                     ") is outside the open interval between its set "
+                     "points (" +
+                     Num(dof.set_points.low) + ", " + Num(dof.set_points.high) +
                      ") rad, where no pair of pulling springs holds it");
   }
 }
@@ -195,9 +198,9 @@ ActuatorController::ActuatorController(const ActuatorSettings& settings, sdk::Ho
     if (!std::isnan(highs[d])) dof.set_points.high = highs[d];
     if (!(dof.set_points.low < dof.lower) || !(dof.set_points.high > dof.upper)) {
       throw sdk::Error(who_ + ": DOF '" + dof.name + "': set points (" + Num(dof.set_points.low) +
-                       ", " + Num(dof.set_points.high) + ") rad must lie outside its joint range [" +
-                       Num(dof.lower) + ", " + Num(dof.upper) +
-                       "] rad (low < lower limit, high > upper limit)");
+                       ", " + Num(dof.set_points.high) +
+                       ") rad must lie outside its joint range [" + Num(dof.lower) + ", " +
+                       Num(dof.upper) + "] rad (low < lower limit, high > upper limit)");
     }
   }
   tension_ = PerDof(settings.tension, "tension", 100.0);
@@ -267,8 +270,8 @@ std::vector<Pose> ActuatorController::ReadAnimation(const sdk::RecordList& recor
       if (v.empty()) return std::vector<double>{};
       if (v.size() == 1) return std::vector<double>(n, v[0]);
       if (v.size() != n) {
-        throw sdk::Error(who_ + ": " + where + ": '" + name + "' has " +
-                         std::to_string(v.size()) + " values for " + std::to_string(n) +
+        throw sdk::Error(who_ + ": " + where + ": '" + name + "' has " + std::to_string(v.size()) +
+                         " values for " + std::to_string(n) +
                          " DOFs (one value = every listed DOF)");
       }
       return v;
@@ -284,8 +287,8 @@ std::vector<Pose> ActuatorController::ReadAnimation(const sdk::RecordList& recor
       }
       for (const std::vector<double>* t : {&p.tension, &p.start_tension}) {
         if (!t->empty() && (!((*t)[j] >= 0.0) || !std::isfinite((*t)[j]))) {
-          throw sdk::Error(who_ + ": " + where + ": tension of DOF '" + dof.name + "' = " +
-                           Num((*t)[j]) + " N*m/rad; allowed: a finite K >= 0");
+          throw sdk::Error(who_ + ": " + where + ": tension of DOF '" + dof.name +
+                           "' = " + Num((*t)[j]) + " N*m/rad; allowed: a finite K >= 0");
         }
       }
     }
@@ -344,9 +347,9 @@ sdk::Status ActuatorController::Prepare(sdk::PrepareContext& scene) {
             "choreo.balance.static, a character for its ground contact)");
       }
       if (host_->Lookup(source->ForceTarget()) != target) {
-        return sdk::Status::Error(who_ + ": parameter 'loads': '" + name + "' acts on '" +
-                                  source->ForceTarget().name + "', not on this actuator's target '" +
-                                  settings_.target.name + "'");
+        return sdk::Status::Error(
+            who_ + ": parameter 'loads': '" + name + "' acts on '" + source->ForceTarget().name +
+            "', not on this actuator's target '" + settings_.target.name + "'");
       }
       Load load;
       load.source = source;
@@ -398,7 +401,8 @@ void ActuatorController::CheckStep() const {
     Warn("DOF '" + name + "' is stiffer than a step of " + Num(dt) +
          " s carries (omega_n * dt = " + Num(0.2 * worst) +
          " > 0.2 or k_d * dt > I/2, I = 1/(H^-1)_ii); the gains are kept as asked: use a step "
-         "of at most " + Num(needed) + " s or an implicit integrator (G4)");
+         "of at most " +
+         Num(needed) + " s or an implicit integrator (G4)");
   } else if (host_) {
     Warn("drives " + std::to_string(dofs_->size()) + " DOFs of '" + settings_.target.name +
              "'; stiffest '" + name + "' at omega_n * dt = " + Num(0.2 * worst) +
@@ -409,14 +413,17 @@ void ActuatorController::CheckStep() const {
 
 double ActuatorController::DamperOf(double tension, size_t d) const {
   switch (settings_.damping_mode) {
-    case DampingMode::kPaper: return 0.1 * tension;
-    case DampingMode::kRatio: return settings_.damping * tension;
+    case DampingMode::kPaper:
+      return 0.1 * tension;
+    case DampingMode::kRatio:
+      return settings_.damping * tension;
     case DampingMode::kZeta: {
       const int v = dofs_->dofs()[d].v;
       const double I = mass_.rows() > v ? mass_(v, v) : 0.0;
       return 2.0 * settings_.damping * std::sqrt(tension * I);
     }
-    case DampingMode::kAbsolute: return settings_.damping;
+    case DampingMode::kAbsolute:
+      return settings_.damping;
   }
   return 0.0;
 }
@@ -481,7 +488,8 @@ bool ActuatorController::CheckStability(const sdk::StepContext& ctx, const doubl
   settings_.compensation = saved;
   auto stiffness = [&](const double* k) {
     Eigen::MatrixXd m = -0.5 * (jacobian_ + jacobian_.transpose());
-    for (size_t i = 0; i < n; ++i) m(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(i)) += k[i];
+    for (size_t i = 0; i < n; ++i)
+      m(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(i)) += k[i];
     return m;
   };
   auto positive = [&](const double* k) {
@@ -544,7 +552,8 @@ void ActuatorController::StartPose(const sdk::StepContext& ctx, size_t index, do
     double* a = aux + kPerDof * d;
     const SetPoints& sp = dofs_->dofs()[d].set_points;
     Gains g{a[kLow], a[kHigh]};
-    if (!p.start_tension.empty()) g = ChangeTensionAtAngle(g, sp, a[kCommanded], p.start_tension[j]);
+    if (!p.start_tension.empty())
+      g = ChangeTensionAtAngle(g, sp, a[kCommanded], p.start_tension[j]);
     a[kLow] = g.low, a[kHigh] = g.high;
     a[kOwner] = static_cast<double>(index);
     a[kTheta0] = a[kCommanded];
@@ -686,8 +695,8 @@ void ActuatorController::Compute(const sdk::StepContext& ctx, sdk::StateView sta
       a[kLow] = g.low, a[kHigh] = g.high;
       a[kTension1] = tension_[d];
       if (a[kOwner] >= 0.0) {
-        const Gains end = ChangeTensionAtAngle({a[kEndLow], a[kEndHigh]}, sp, a[kTheta1],
-                                               tension_[d]);
+        const Gains end =
+            ChangeTensionAtAngle({a[kEndLow], a[kEndHigh]}, sp, a[kTheta1], tension_[d]);
         a[kStartLow] = g.low, a[kStartHigh] = g.high, a[kTension0] = tension_[d];
         a[kTheta0] = a[kCommanded];
         a[kEndLow] = end.low, a[kEndHigh] = end.high;
@@ -738,7 +747,8 @@ void ActuatorController::Compute(const sdk::StepContext& ctx, sdk::StateView sta
   for (size_t d = 0; d < n; ++d) {
     double* a = aux + kPerDof * d;
     const Gains g{a[kLow], a[kHigh]};
-    torque_[d] = SpringTorque(g, dofs_->dofs()[d].set_points, theta_[d]) - a[kDamper] * theta_dot_[d];
+    torque_[d] =
+        SpringTorque(g, dofs_->dofs()[d].set_points, theta_[d]) - a[kDamper] * theta_dot_[d];
     a[kTorque] = torque_[d];
   }
   dofs_->AddTorques(body.q.data(), torque_.data(), commands[binding_].data());
@@ -753,17 +763,16 @@ void ActuatorController::DescribeInterface(sdk::Interface& out) {
       v.shape = {static_cast<int64_t>(n)};
     };
   };
-  out.probes.push_back(
-      {"gains", "Spring gains per DOF (DOFs x 2: k_L, k_H), N*m/rad.",
-       [n](sdk::ConstStateView s, sdk::ProbeValue& v) {
-         v.data.resize(2 * n);
-         for (size_t d = 0; d < n; ++d) {
-           v.data[2 * d] = s.aux[kPerDof * d + kLow];
-           v.data[2 * d + 1] = s.aux[kPerDof * d + kHigh];
-         }
-         v.shape = {static_cast<int64_t>(n), 2};
-       },
-       true});
+  out.probes.push_back({"gains", "Spring gains per DOF (DOFs x 2: k_L, k_H), N*m/rad.",
+                        [n](sdk::ConstStateView s, sdk::ProbeValue& v) {
+                          v.data.resize(2 * n);
+                          for (size_t d = 0; d < n; ++d) {
+                            v.data[2 * d] = s.aux[kPerDof * d + kLow];
+                            v.data[2 * d + 1] = s.aux[kPerDof * d + kHigh];
+                          }
+                          v.shape = {static_cast<int64_t>(n), 2};
+                        },
+                        true});
   out.probes.push_back({"stiffness", "Tension K = k_L + k_H per DOF, N*m/rad.",
                         [n](sdk::ConstStateView s, sdk::ProbeValue& v) {
                           v.data.resize(n);
@@ -789,9 +798,10 @@ void ActuatorController::DescribeInterface(sdk::Interface& out) {
        true});
   out.probes.push_back({"commanded", "The angle asked for now per DOF (theta_des(t)), rad.",
                         column(kCommanded), true});
-  out.probes.push_back({"external", "The estimate E per DOF at its last solve, N*m.",
-                        column(kExternal), false});
-  out.probes.push_back({"torques", "The springs' and damper's torque per DOF at the last step, N*m.",
+  out.probes.push_back(
+      {"external", "The estimate E per DOF at its last solve, N*m.", column(kExternal), false});
+  out.probes.push_back({"torques",
+                        "The springs' and damper's torque per DOF at the last step, N*m.",
                         column(kTorque), true});
   out.probes.push_back({"damping", "Damper gain k_d per DOF, N*m*s/rad.", column(kDamper), false});
   out.probes.push_back(

@@ -76,15 +76,15 @@ struct ActuatorSettings {
 /// One pose of the animation, checked and resolved against the actuator's DOFs.
 struct Pose {
   double time = 0.0, duration = 0.0;
-  std::vector<int> dofs;          ///< indices into the actuator's DofMap
-  std::vector<double> angle;      ///< per listed DOF; empty = tension only (isoangle change)
-  std::vector<double> tension;    ///< end tension per listed DOF; empty = keep
+  std::vector<int> dofs;              ///< indices into the actuator's DofMap
+  std::vector<double> angle;          ///< per listed DOF; empty = tension only (isoangle change)
+  std::vector<double> tension;        ///< end tension per listed DOF; empty = keep
   std::vector<double> start_tension;  ///< per listed DOF; empty = the current tension
   Transition transition = Transition::kHermite;
   double m0 = 0.0, m1 = 0.0;
   TimeWarp warp = TimeWarp::kNone;
   double warp_rate = 0.0;
-  bool tension_by_time = false;   ///< K(t) linear in time instead of following s(u) (G7)
+  bool tension_by_time = false;  ///< K(t) linear in time instead of following s(u) (G7)
   GainPath path = GainPath::kCurved;
 };
 
@@ -113,8 +113,22 @@ class ActuatorController final : public sdk::Controller {
   };
   // per-DOF aux layout (see Layout)
   enum Slot : int {
-    kLow, kHigh, kDamper, kCommanded, kExternal, kTorque, kOwner, kTheta0, kTheta1, kTension0,
-    kTension1, kStartLow, kStartHigh, kEndLow, kEndHigh, kPerDof
+    kLow,
+    kHigh,
+    kDamper,
+    kCommanded,
+    kExternal,
+    kTorque,
+    kOwner,
+    kTheta0,
+    kTheta1,
+    kTension0,
+    kTension1,
+    kStartLow,
+    kStartHigh,
+    kEndLow,
+    kEndHigh,
+    kPerDof
   };
   enum Global : int { kStarted, kNextPose, kLastUpdate, kStable, kGlobals };
 
@@ -150,8 +164,8 @@ class ActuatorController final : public sdk::Controller {
   // scratch, sized once (Compute must not allocate)
   std::vector<double> q_, theta_, theta_dot_, load_, e_, tau_, torque_, k_;
   std::vector<double> theta_eval_, theta_end_, progress_, e_plus_, e_minus_, q_eval_;
-  Eigen::MatrixXd jacobian_;     // ∂E/∂θ of the last stability test
-  std::vector<char> warned_;     // per DOF: the infeasible-request warning was given
+  Eigen::MatrixXd jacobian_;  // ∂E/∂θ of the last stability test
+  std::vector<char> warned_;  // per DOF: the infeasible-request warning was given
   bool pending_tension_ = false, pending_angle_ = false, pending_animation_ = false;
   sdk::DynamicsWorkspace<double> ws_;
   sdk::MatrixXT<double> mass_;

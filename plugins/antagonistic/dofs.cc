@@ -1,10 +1,9 @@
 // The actuated DOFs of a character (dofs.h).
 #include "dofs.h"
 
+#include <Eigen/Geometry>
 #include <cmath>
 #include <set>
-
-#include <Eigen/Geometry>
 
 #include "choreo/sdk/status.h"
 
@@ -150,9 +149,9 @@ DofMap::DofMap(const sdk::CharacterModel& model, std::string_view joints, const 
     const bool root = type == sdk::JointType::kFree || type == sdk::JointType::kFreeEuler;
     if (body < 0 || root || type == sdk::JointType::kFixed) {
       throw sdk::Error(who + ": parameter 'joints': '" + name + "' " +
-                       (root ? "is the root, which carries no joint torque"
-                             : body < 0 ? "is not a joint of character '" + model.name + "'"
-                                        : "is a fixed joint") +
+                       (root       ? "is the root, which carries no joint torque"
+                        : body < 0 ? "is not a joint of character '" + model.name + "'"
+                                   : "is a fixed joint") +
                        " (allowed: " + JointList(model) + ")");
     }
     int component = -1;
@@ -168,7 +167,7 @@ DofMap::DofMap(const sdk::CharacterModel& model, std::string_view joints, const 
       if (component == -2) {
         throw sdk::Error(who + ": parameter 'joints': '" + name + "': joint '" + joint + "' (" +
                          std::string(sdk::JointTypeName(type)) + ") has " +
-                         (type == sdk::JointType::kBall ? "components :x, :y, :z"
+                         (type == sdk::JointType::kBall     ? "components :x, :y, :z"
                           : type == sdk::JointType::kEuler3 ? "components :0, :1, :2"
                                                             : "one coordinate, named without ':'"));
       }
@@ -219,9 +218,8 @@ void DofMap::SetAngles(const double* theta, double* q) const {
       if (b.dof[k] >= 0) phi[k] = theta[b.dof[k]];
     }
     const double a = phi.norm();
-    const Eigen::Quaterniond r =
-        a < 1e-12 ? Eigen::Quaterniond::Identity()
-                  : Eigen::Quaterniond(Eigen::AngleAxisd(a, phi / a));
+    const Eigen::Quaterniond r = a < 1e-12 ? Eigen::Quaterniond::Identity()
+                                           : Eigen::Quaterniond(Eigen::AngleAxisd(a, phi / a));
     q[b.q] = r.w(), q[b.q + 1] = r.x(), q[b.q + 2] = r.y(), q[b.q + 3] = r.z();
   }
 }

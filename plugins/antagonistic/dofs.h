@@ -6,11 +6,10 @@
 // on ω is J_rᵀ·E_ω on φ), so a static equilibrium in θ is one of the character.
 #pragma once
 
+#include <Eigen/Core>
 #include <string>
 #include <string_view>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "choreo/sdk/character.h"
 #include "gains.h"
@@ -19,14 +18,14 @@ namespace choreo::antagonistic {
 
 /// One scalar DOF.
 struct Dof {
-  std::string name;         ///< "elbow_l", "hip_l:y" (a ball component or euler3 coordinate)
-  int body = 0;             ///< the body whose joint it belongs to
-  int q = 0;                ///< its coordinate (scalar joints) or the ball's first coordinate
-  int v = 0;                ///< its velocity
-  int component = -1;       ///< 0, 1, 2 for a ball joint's rotation-vector component, else −1
+  std::string name;    ///< "elbow_l", "hip_l:y" (a ball component or euler3 coordinate)
+  int body = 0;        ///< the body whose joint it belongs to
+  int q = 0;           ///< its coordinate (scalar joints) or the ball's first coordinate
+  int v = 0;           ///< its velocity
+  int component = -1;  ///< 0, 1, 2 for a ball joint's rotation-vector component, else −1
   double lower = -3.14159265358979;  ///< joint limits, rad (±π where the joint has none)
   double upper = 3.14159265358979;
-  SetPoints set_points;     ///< θ_L, θ_H
+  SetPoints set_points;  ///< θ_L, θ_H
 };
 
 /// The DOFs of a character named by a selection string, and the maps between the character's

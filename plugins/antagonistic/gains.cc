@@ -49,8 +49,9 @@ Gains FromPd(const SetPoints& s, double stiffness, double set_point) {
 
 PdGains ToPd(const Gains& g, const SetPoints& s) { return {g.Tension(), VirtualSetPoint(g, s)}; }
 
-int CountEquilibria(const Gains& g, const SetPoints& s, const std::function<double(double)>& external,
-                    double lo, double hi, int samples) {
+int CountEquilibria(const Gains& g, const SetPoints& s,
+                    const std::function<double(double)>& external, double lo, double hi,
+                    int samples) {
   int roots = 0;
   double f0 = SpringTorque(g, s, lo) + external(lo);
   if (f0 == 0.0) ++roots;

@@ -59,7 +59,8 @@ PdGains ToPd(const Gains& g, const SetPoints& s);
 
 /// The number of equilibria of k_L(θ_L − θ) + k_H(θ_H − θ) + E(θ) in [lo, hi] (sign changes on a
 /// grid of `samples` points, each a root; §4.3's 1 versus 3 zero-torque points).
-int CountEquilibria(const Gains& g, const SetPoints& s, const std::function<double(double)>& external,
-                    double lo, double hi, int samples = 20000);
+int CountEquilibria(const Gains& g, const SetPoints& s,
+                    const std::function<double(double)>& external, double lo, double hi,
+                    int samples = 20000);
 
 }  // namespace choreo::antagonistic

@@ -69,7 +69,8 @@ PdController::PdController(const PdSettings& settings, sdk::Host& host)
   }
   stiffness_ = Spread(settings.stiffness, n, who_, "stiffness", 100.0);
   if (!settings.angle.empty()) angle_ = Spread(settings.angle, n, who_, "angle", 0.0);
-  if (!settings.set_point.empty()) set_point_ = Spread(settings.set_point, n, who_, "set_point", 0.0);
+  if (!settings.set_point.empty())
+    set_point_ = Spread(settings.set_point, n, who_, "set_point", 0.0);
   q_.assign(static_cast<size_t>(model_->nq), 0.0);
   load_.assign(static_cast<size_t>(model_->nv), 0.0);
   theta_.assign(n, 0.0), theta_dot_.assign(n, 0.0), e_.assign(n, 0.0), torque_.assign(n, 0.0);
@@ -101,13 +102,16 @@ sdk::Status PdController::Prepare(sdk::PrepareContext& scene) {
 
 double PdController::DamperOf(double k, size_t d) const {
   switch (settings_.damping_mode) {
-    case DampingMode::kPaper: return 0.1 * k;
-    case DampingMode::kRatio: return settings_.damping * k;
+    case DampingMode::kPaper:
+      return 0.1 * k;
+    case DampingMode::kRatio:
+      return settings_.damping * k;
     case DampingMode::kZeta: {
       const int v = dofs_->dofs()[d].v;
       return 2.0 * settings_.damping * std::sqrt(k * mass_(v, v));
     }
-    case DampingMode::kAbsolute: return settings_.damping;
+    case DampingMode::kAbsolute:
+      return settings_.damping;
   }
   return 0.0;
 }
@@ -165,22 +169,22 @@ void PdController::DescribeInterface(sdk::Interface& out) {
   out.probes.push_back({"set_point", "theta_d per DOF, rad.", column(kSetPoint), true});
   out.probes.push_back({"stiffness", "k_s per DOF, N*m/rad.", column(kStiffness), true});
   out.probes.push_back({"damping", "k_d per DOF, N*m*s/rad.", column(kDamper), false});
-  out.probes.push_back({"torques", "The PD torque per DOF at the last step, N*m.", column(kTorque),
-                        true});
-  const DofMap* dofs = dofs_.get();
   out.probes.push_back(
-      {"antagonistic_gains",
-       "The exact antagonistic twin of each setting (DOFs x 2: k_L, k_H; eq. 16).",
-       [n, dofs](sdk::ConstStateView s, sdk::ProbeValue& v) {
-         v.data.resize(2 * n);
-         for (size_t d = 0; d < n; ++d) {
-           const Gains g = FromPd(dofs->dofs()[d].set_points, s.aux[kPerDof * d + kStiffness],
-                                  s.aux[kPerDof * d + kSetPoint]);
-           v.data[2 * d] = g.low, v.data[2 * d + 1] = g.high;
-         }
-         v.shape = {static_cast<int64_t>(n), 2};
-       },
-       false});
+      {"torques", "The PD torque per DOF at the last step, N*m.", column(kTorque), true});
+  const DofMap* dofs = dofs_.get();
+  out.probes.push_back({"antagonistic_gains",
+                        "The exact antagonistic twin of each setting (DOFs x 2: k_L, k_H; eq. 16).",
+                        [n, dofs](sdk::ConstStateView s, sdk::ProbeValue& v) {
+                          v.data.resize(2 * n);
+                          for (size_t d = 0; d < n; ++d) {
+                            const Gains g =
+                                FromPd(dofs->dofs()[d].set_points, s.aux[kPerDof * d + kStiffness],
+                                       s.aux[kPerDof * d + kSetPoint]);
+                            v.data[2 * d] = g.low, v.data[2 * d + 1] = g.high;
+                          }
+                          v.shape = {static_cast<int64_t>(n), 2};
+                        },
+                        false});
 }
 
 sdk::Status PdController::SetLiveParam(std::string_view name, const sdk::Value& value) {
@@ -188,7 +192,8 @@ sdk::Status PdController::SetLiveParam(std::string_view name, const sdk::Value& 
     return sdk::Status::Error("parameter '" + std::string(name) + "' cannot change while running");
   }
   try {
-    stiffness_ = Spread(std::get<std::vector<double>>(value), dofs_->size(), who_, "stiffness", 100.0);
+    stiffness_ =
+        Spread(std::get<std::vector<double>>(value), dofs_->size(), who_, "stiffness", 100.0);
   } catch (const sdk::Error& e) {
     return sdk::Status::Error(e.what());
   }

@@ -17,9 +17,9 @@ namespace choreo::antagonistic {
 struct PdSettings {
   sdk::ObjectRef target;
   std::string joints;
-  std::vector<double> angle;              ///< θ* the set point is compensated for ([] = start)
-  std::vector<double> set_point;          ///< θ_d per DOF ([] = from angle and compensation)
-  std::vector<double> stiffness{100.0};   ///< k_s per DOF, N·m/rad
+  std::vector<double> angle;             ///< θ* the set point is compensated for ([] = start)
+  std::vector<double> set_point;         ///< θ_d per DOF ([] = from angle and compensation)
+  std::vector<double> stiffness{100.0};  ///< k_s per DOF, N·m/rad
   Compensation compensation = Compensation::kGravity;  ///< none or gravity (all = gravity here)
   DampingMode damping_mode = DampingMode::kPaper;
   double damping = 0.1;

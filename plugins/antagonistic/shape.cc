@@ -27,8 +27,7 @@ double Progress(Transition transition, double m0, double m1, TimeWarp warp, doub
   return transition == Transition::kLinear ? w : Hermite(w, m0, m1);
 }
 
-double StraightPathAngle(double theta0, double tension0, double theta1, double tension1,
-                         double u) {
+double StraightPathAngle(double theta0, double tension0, double theta1, double tension1, double u) {
   return theta0 + (theta1 - theta0) * u * tension1 / ((1.0 - u) * tension0 + u * tension1);
 }
 

@@ -10,8 +10,8 @@ namespace choreo::antagonistic {
 /// How a pose's progress s(u) follows its normalised time u ∈ [0, 1].
 enum class Transition : int {
   kHermite,  ///< s(u) = (3u² − 2u³) + m0(u³ − 2u² + u) + m1(u³ − u²): s(0)=0, s(1)=1, s'=m0, m1
-  kLinear,   ///< s(u) = u
-  kStep,     ///< s = 1 at once (the "actuated" set-point jump)
+  kLinear,  ///< s(u) = u
+  kStep,    ///< s = 1 at once (the "actuated" set-point jump)
 };
 
 /// The re-parameterisation of time before s(u) (G16).

@@ -119,7 +119,8 @@ TEST(Algebra, CT08aConstantStiffnessPathIsLinear) {
 
 TEST(Algebra, CT09TensionWarpsTheStraightPath) {
   // (0°, K0) → (90°, K1) with E = 0, gains interpolated on the line between the two solutions
-  const double expected_down[3] = {6.923, 18.000, 38.571}, expected_up[3] = {51.429, 72.000, 83.077};
+  const double expected_down[3] = {6.923, 18.000, 38.571},
+               expected_up[3] = {51.429, 72.000, 83.077};
   for (int dir = 0; dir < 2; ++dir) {
     const double k0 = dir == 0 ? 2000.0 : 500.0, k1 = dir == 0 ? 500.0 : 2000.0;
     const Gains g0 = SolveGains(kRigP, 0.0, k0, 0.0).gains;
@@ -143,8 +144,8 @@ TEST(Shape, CT15HermiteAndQuaternionProgress) {
       EXPECT_NEAR(HermiteSlope(1.0, m0, m1), m1, 1e-12);
       // the slope is the derivative of the value
       const double u = 0.37, h = 1e-6;
-      EXPECT_NEAR(HermiteSlope(u, m0, m1), (Hermite(u + h, m0, m1) - Hermite(u - h, m0, m1)) / (2 * h),
-                  1e-8);
+      EXPECT_NEAR(HermiteSlope(u, m0, m1),
+                  (Hermite(u + h, m0, m1) - Hermite(u - h, m0, m1)) / (2 * h), 1e-8);
     }
   }
   for (double u = 0.0; u <= 1.0; u += 0.05) {
@@ -163,7 +164,8 @@ TEST(Shape, CT15HermiteAndQuaternionProgress) {
   while (tested < 300) {
     Eigen::Quaterniond q0(normal(rng), normal(rng), normal(rng), normal(rng));
     q0.normalize();
-    const Eigen::Vector3d axis = Eigen::Vector3d(normal(rng), normal(rng), normal(rng)).normalized();
+    const Eigen::Vector3d axis =
+        Eigen::Vector3d(normal(rng), normal(rng), normal(rng)).normalized();
     const double omega = 80.0 * kDeg * unit(rng);  // Ω ≤ 80°: the rotation between is 2Ω
     const Eigen::Quaterniond q1 = q0 * Eigen::Quaterniond(Eigen::AngleAxisd(2.0 * omega, axis));
     const double p = unit(rng);

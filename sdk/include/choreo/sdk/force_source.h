@@ -14,11 +14,11 @@ namespace choreo::sdk {
 
 /// Where a force source is asked for its forces. Bundled so the ABI can grow.
 struct ForceQuery {
-  double time = 0.0;           ///< s (the world time of the state asked about)
-  const double* q = nullptr;   ///< the character's coordinates (nq), any configuration
-  const double* v = nullptr;   ///< its velocities (nv); nullptr = at rest
-  bool current = false;        ///< q and v are the character's state now (sampling)
-  ConstStateView own;          ///< the source's own state now (empty when it declares none)
+  double time = 0.0;          ///< s (the world time of the state asked about)
+  const double* q = nullptr;  ///< the character's coordinates (nq), any configuration
+  const double* v = nullptr;  ///< its velocities (nv); nullptr = at rest
+  bool current = false;       ///< q and v are the character's state now (sampling)
+  ConstStateView own;         ///< the source's own state now (empty when it declares none)
 };
 
 /// What a force source reports. Sources append; the caller clears.
