@@ -51,3 +51,12 @@ endif()
 # inverse kinematics on the human: two-bone and damped least squares per frame
 add_executable(choreo_bench_ik ik_bench.cc)
 target_link_libraries(choreo_bench_ik PRIVATE choreo::sdk benchmark::benchmark choreo_flags)
+
+# the antagonistic actuator on the standing human against the bare step of the same scene
+if(TARGET choreo_articulated AND TARGET choreo_antagonistic)
+  add_executable(choreo_bench_antagonistic antagonistic_bench.cc)
+  target_link_libraries(choreo_bench_antagonistic PRIVATE choreo::core benchmark::benchmark
+    choreo_flags)
+  add_dependencies(choreo_bench_antagonistic choreo_articulated choreo_antagonistic
+    choreo_integrators choreo_environments)
+endif()
