@@ -46,7 +46,7 @@ for i, k in enumerate(TENSIONS):
                     compensation="gravity", animation=GESTURE, damping_mode=DAMPING,
                     damping=1.0)
     arms.append((k, world.get(body), world.get(act)))
-world.camera(eye=(0.3, -4.6, 1.3), target=(0.3, 0.0, 0.9), fov=0.8)
+world.camera(eye=(0.4, -3.1, 1.1), target=(0.4, 0.0, 0.8), fov=0.8)
 
 # per arm: the largest tracking error, and the largest excursion past each pose's end angle
 # (measured along the direction of the move, from the end of its transition until the next one)

@@ -36,7 +36,7 @@ for i, k2 in enumerate(ARM_K):
               animation=[dict(time=TURN_START, duration=TURN, joints="torso",
                               pose=[math.radians(60)])])
     rigs.append((k2, world.get(body)))
-world.camera(eye=(3.4, -3.2, 3.0), target=(0.3, 0.0, 0.6), fov=0.8)
+world.camera(eye=(2.6, -2.6, 2.2), target=(0.3, 0.0, 0.6), fov=0.8)
 
 peak = {k2: 0.0 for k2, _ in rigs}
 late = {k2: 0.0 for k2, _ in rigs}
