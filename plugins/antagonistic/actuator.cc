@@ -684,6 +684,8 @@ void ActuatorController::Compute(const sdk::StepContext& ctx, sdk::StateView sta
     global[kStable] = stable ? 1.0 : 0.0;
     global[kStarted] = 1.0;
     global[kNextPose] = 0.0;
+    // the gains of the start pose, which the first poses start from (G10)
+    UpdateGains(ctx, aux);
     global[kLastUpdate] = -1e300;
   }
   if (pending_tension_) {
@@ -803,7 +805,7 @@ void ActuatorController::DescribeInterface(sdk::Interface& out) {
   out.probes.push_back({"torques",
                         "The springs' and damper's torque per DOF at the last step, N*m.",
                         column(kTorque), true});
-  out.probes.push_back({"damping", "Damper gain k_d per DOF, N*m*s/rad.", column(kDamper), false});
+  out.probes.push_back({"damper", "Damper gain k_d per DOF, N*m*s/rad.", column(kDamper), false});
   out.probes.push_back(
       {"stable",
        "1 when the last stability test (at the start, at each pose's end state) passed: "

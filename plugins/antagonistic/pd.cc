@@ -166,9 +166,18 @@ void PdController::DescribeInterface(sdk::Interface& out) {
       v.shape = {static_cast<int64_t>(n)};
     };
   };
-  out.probes.push_back({"set_point", "theta_d per DOF, rad.", column(kSetPoint), true});
-  out.probes.push_back({"stiffness", "k_s per DOF, N*m/rad.", column(kStiffness), true});
-  out.probes.push_back({"damping", "k_d per DOF, N*m*s/rad.", column(kDamper), false});
+  out.probes.push_back(
+      {"pd_gains", "The PD setting per DOF (DOFs x 3: k_s N*m/rad, theta_d rad, k_d N*m*s/rad).",
+       [n](sdk::ConstStateView s, sdk::ProbeValue& v) {
+         v.data.resize(3 * n);
+         for (size_t d = 0; d < n; ++d) {
+           v.data[3 * d] = s.aux[kPerDof * d + kStiffness];
+           v.data[3 * d + 1] = s.aux[kPerDof * d + kSetPoint];
+           v.data[3 * d + 2] = s.aux[kPerDof * d + kDamper];
+         }
+         v.shape = {static_cast<int64_t>(n), 3};
+       },
+       true});
   out.probes.push_back(
       {"torques", "The PD torque per DOF at the last step, N*m.", column(kTorque), true});
   const DofMap* dofs = dofs_.get();

@@ -16,6 +16,7 @@
 #include "choreo/sdk/character_interface.h"
 #include "choreo/sdk/controller.h"
 #include "choreo/sdk/environment.h"
+#include "choreo/sdk/force_source.h"
 #include "choreo/sdk/integrator.h"
 #include "choreo/sdk/motion_filter.h"
 #include "choreo/sdk/plugin_abi.h"
@@ -60,6 +61,7 @@ CHOREO_SLOT_COUNTER(PrepareContext)
 CHOREO_SLOT_COUNTER(WorldAccess)
 CHOREO_SLOT_COUNTER(Ability)
 CHOREO_SLOT_COUNTER(CharacterAbility)
+CHOREO_SLOT_COUNTER(ForceSourceAbility)
 CHOREO_SLOT_COUNTER(ViewerSession)
 CHOREO_SLOT_COUNTER(InteractiveViewer)
 CHOREO_SLOT_COUNTER(PickTarget)
@@ -233,6 +235,19 @@ std::string ActualLayout() {
   VCOUNT(Ability);
   VSLOT(CharacterAbility, Model);
   VCOUNT(CharacterAbility);
+  VSLOT(ForceSourceAbility, ForceTarget);
+  VSLOT(ForceSourceAbility, ForcesAt);
+  VSLOT(ForceSourceAbility, Applied);
+  VCOUNT(ForceSourceAbility);
+  SIZE(ForceQuery);
+  FIELD(ForceQuery, time);
+  FIELD(ForceQuery, q);
+  FIELD(ForceQuery, v);
+  FIELD(ForceQuery, current);
+  FIELD(ForceQuery, own);
+  SIZE(ForceReport);
+  FIELD(ForceReport, forces);
+  FIELD(ForceReport, generalized);
   VSLOT(ViewerSession, Time);
   VSLOT(ViewerSession, TimeStep);
   VSLOT(ViewerSession, Step);
@@ -271,6 +286,10 @@ const char* ExpectedLayout(unsigned version) {
     case 3:
       return
 #include "abi_layout_v3.inc"
+          ;
+    case 4:
+      return
+#include "abi_layout_v4.inc"
           ;
     default:
       return nullptr;
