@@ -173,9 +173,13 @@ sdk::FieldList<StaticBalanceSettings> StaticBalanceSettings::Fields() {
       sdk::Field("feet", &S::feet,
                  "Names of the foot bodies, separated by spaces or commas (\"\" = the feet "
                  "sdk::DefaultFeet finds: foot_l foot_r on the built-in human)."),
+      sdk::Field("reference", &S::reference, "m", {-1.0, 1.0},
+                 "Where the centre of mass's ground projection is wanted, relative to the support "
+                 "polygon's centroid (world x, y).",
+                 CHOREO_PARAM_LIVE),
       sdk::Field("stiffness", &S::stiffness, "1/s^2", {0.0, 1e4},
-                 "omega_n^2 of the wanted return of the centre of mass to the polygon's centroid: "
-                 "the CoP moves stiffness/omega_0^2 metres per metre of CoM error.",
+                 "omega_n^2 of the wanted return of the centre of mass to the reference: the CoP "
+                 "moves stiffness/omega_0^2 metres per metre of CoM error.",
                  CHOREO_PARAM_LIVE),
       sdk::Field("damping", &S::damping, "1/s", {0.0, 1e4},
                  "2 zeta omega_n of the wanted return: the CoP moves damping/omega_0^2 metres per "
@@ -405,7 +409,8 @@ void StaticBalance::Compute(const sdk::StepContext& ctx, sdk::StateView state,
   double margin = 0.0;
   if (!hull_.empty()) {
     const double omega0_sq = gravity_ / std::max(com.z(), 1e-3);
-    const Eigen::Vector2d error = c - Centroid(hull_);
+    const Eigen::Vector2d error =
+        c - Centroid(hull_) - Eigen::Vector2d(settings_.reference.x, settings_.reference.y);
     pivot = c + (settings_.stiffness * error + settings_.damping * Xy(com_vel)) / omega0_sq;
     cop = ClampToPolygon(hull_, pivot, settings_.cop_margin);
     margin = SignedDistance(hull_, c);
@@ -449,7 +454,9 @@ void StaticBalance::Compute(const sdk::StepContext& ctx, sdk::StateView state,
 }
 
 sdk::Status StaticBalance::SetLiveParam(std::string_view name, const sdk::Value& value) {
-  if (name == "stiffness") {
+  if (name == "reference") {
+    settings_.reference = std::get<glm::dvec2>(value);
+  } else if (name == "stiffness") {
     settings_.stiffness = std::get<double>(value);
   } else if (name == "damping") {
     settings_.damping = std::get<double>(value);

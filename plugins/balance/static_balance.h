@@ -36,6 +36,9 @@ enum class Strategy : int {
 struct StaticBalanceSettings {
   sdk::ObjectRef target;     ///< the character simulator (free root, contact points on its feet)
   std::string feet;          ///< foot body names, spaces or commas ("" = sdk::DefaultFeet)
+  /// m, where the CoM's ground projection is wanted, relative to the support polygon's centroid
+  /// (world x, y)
+  glm::dvec2 reference{0.0, 0.0};
   double stiffness = 4.0;    ///< 1/s², ωn² of the CoM's wanted return to the reference
   double damping = 4.0;      ///< 1/s, 2ζωn of the CoM's wanted return
   double cop_margin = 0.02;  ///< m, how far inside the polygon edge the CoP stays
