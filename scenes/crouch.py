@@ -5,8 +5,11 @@ the articulated engine at dt = 1e-3 with ground contact (digest 002 §6 item 5, 
 
 A choreo.balance.static controller plans the ground reactions: the whole weight, its centre of
 pressure inside the support polygon of the feet, moved against the centre of mass's error and
-velocity. Its static torques g(q) - J^T f (feedforward=True) and a joint-space PD toward the
-solved poses drive the joints (the stand-in for the antagonistic actuator until it is in main).
+velocity. A choreo.antagonistic.actuator drives every joint through an animation of the solved
+poses (keyframes on the way down and up, linear between them). With compensation = "all" and
+loads = "balance" its gains make each pose the equilibrium of the springs and the external torque
+of gravity and the planned ground reactions, sampled at the current state (update = "sample", the
+paper's choice for a lower body on the ground).
 
     choreo run scenes/crouch.py
     choreo run scenes/crouch.py --render crouch.mp4
@@ -100,64 +103,93 @@ def smooth(u):
     return u * u * (3.0 - 2.0 * u)
 
 
-def depth_at(t):
-    """Crouch depth 0..1 at time t: stand, go down, hold, rise, settle."""
-    if t < STAND:
-        return 0.0
-    if t < STAND + DOWN:
-        return smooth((t - STAND) / DOWN)
-    if t < STAND + DOWN + HOLD:
-        return 1.0
-    return 1.0 - smooth((t - STAND - DOWN - HOLD) / UP)
+# the actuator's DOFs and their tensions K (N·m/rad, one per DOF; a ball joint has 3). Each is
+# about the most a step of 1 ms carries: K <= 0.04 I/dt^2 (omega_n dt <= 0.2, the actuator's own
+# bound), I = 1/(H^-1)_ii the DOF's effective inertia at the neutral pose (measured: 0.043 kg·m²
+# for lumbar:y, 0.0076 for ankle_y, 0.0013 for the forearm twist)
+DRIVE = [("lumbar", [1500.0] * 3), ("thoracic", [1500.0] * 3), ("neck", [500.0] * 3),
+         ("head_nod", [250.0])]
+for _side in ("l", "r"):
+    DRIVE += [(f"clavicle_{_side}_z", [400.0]), (f"clavicle_{_side}_x", [400.0]),
+              (f"shoulder_{_side}", [500.0, 500.0, 100.0]), (f"elbow_{_side}", [200.0]),
+              (f"forearm_{_side}", [40.0]), (f"wrist_{_side}_x", [60.0]),
+              (f"wrist_{_side}_y", [50.0]), (f"hip_{_side}", [1500.0, 1500.0, 1400.0]),
+              (f"knee_{_side}", [2500.0]), (f"ankle_{_side}_y", [300.0]),
+              (f"ankle_{_side}_x", [80.0])]
+# k_d = DAMPING · K: at the bound above, k_d dt = I/2 (the most an explicit step damps)
+DAMPING = 0.0125  # s
+KEYS = 8  # keyframes on the way down and on the way up
+
+
+def angles(q):
+    """The actuator's DOF angles of q in DRIVE's order: scalar joints as they are, a ball joint
+    as the rotation vector of its quaternion."""
+    out = []
+    for joint, tensions in DRIVE:
+        if len(tensions) == 1:
+            out.append(float(q[INDEX[joint]]))
+            continue
+        w, x, y, z = q[INDEX[f"{joint}:qw"]:INDEX[f"{joint}:qw"] + 4]
+        s = math.sqrt(x * x + y * y + z * z)
+        scale = 2.0 * math.atan2(s, w) / s if s > 1e-12 else 2.0
+        out += [x * scale, y * scale, z * scale]
+    return out
+
+
+def animation():
+    """The actuator's poses: KEYS keyframes down, their depths on the smooth-step curve so that
+    the linear pieces between them follow it, and KEYS up."""
+    poses = []
+    for start, span, depth in ((STAND, DOWN, lambda u: smooth(u)),
+                               (STAND + DOWN + HOLD, UP, lambda u: 1.0 - smooth(u))):
+        for i in range(1, KEYS + 1):
+            poses.append(dict(time=start + (i - 1) * span / KEYS, duration=span / KEYS,
+                              pose=angles(solve(depth(i / KEYS))), transition="linear"))
+    return poses
 
 
 def build(world):
-    """Adds the human in the standing pose, its balance and the joint drive; returns their names
-    and the solved poses (depth → q) on a grid of 51 depths."""
-    depths = np.linspace(0.0, 1.0, 51)
-    poses = np.array([solve(d) for d in depths])
-    world.add("choreo.articulated.character", name="human", model="human", q0=list(poses[0]))
-    world.add("choreo.balance.static", name="balance", target="human", feedforward=True,
+    """Adds the human in the standing pose, its balance and its actuator; returns the standing
+    and the deepest pose."""
+    stand, deep = solve(0.0), solve(1.0)
+    world.add("choreo.articulated.character", name="human", model="human", q0=list(stand))
+    world.add("choreo.balance.static", name="balance", target="human",
               reference=(COM_AHEAD - CENTROID, 0.0))
-    world.add("choreo.articulated.pd", name="drive", target="human", targets=list(poses[0]))
-    return depths, poses
+    world.add("choreo.antagonistic.actuator", name="drive", target="human",
+              joints=" ".join(j for j, _ in DRIVE), tension=[k for _, ks in DRIVE for k in ks],
+              compensation="all", loads="balance", update="sample", damping_mode="ratio",
+              damping=DAMPING, stability="allow",
+              animation=animation())
+    return stand, deep
 
 
-def target_at(depths, poses, depth):
-    """The solved pose at `depth`, interpolated between grid poses (quaternions renormalised by
-    the PD's set_target)."""
-    i = min(int(depth * (len(depths) - 1)), len(depths) - 2)
-    u = depth * (len(depths) - 1) - i
-    return (1.0 - u) * poses[i] + u * poses[i + 1]
-
-
-def run(world, depths, poses, every=10):
-    """Runs the crouch; returns its numbers (drop m, minimum margin m, non-foot contact height m,
-    final pose error deg, real-time factor)."""
-    human, balance, drive = world.get("human"), world.get("balance"), world.get("drive")
+def run(world, stand, every=10):
+    """Runs the crouch; returns its numbers: the pelvis drop (m), the smallest margin of the
+    centre of mass inside the support polygon (m), the lowest point of anything but the soles
+    (m), the final pose's largest joint angle from the start (deg), the real-time factor, and
+    whether the centre of mass fell below 0.5 m."""
+    human, balance = world.get("human"), world.get("balance")
     feet = np.asarray(human.contact_heights()) < 1e-3  # the soles, on the ground at the start
     z0 = float(human.q()[INDEX["root:z"]])
     lowest, min_margin, others = z0, math.inf, math.inf
     start = time.perf_counter()
     steps = int(round((STAND + DOWN + HOLD + UP + SETTLE) / DT))
-    for k in range(0, steps, every):
-        drive.set_target(list(target_at(depths, poses, depth_at(k * DT))))
+    for _ in range(0, steps, every):
         world.step(every)
         lowest = min(lowest, float(human.q()[INDEX["root:z"]]))
         min_margin = min(min_margin, float(balance.margin()))
         others = min(others, float(np.min(np.asarray(human.contact_heights())[~feet])))
     wall = time.perf_counter() - start
-    # the final pose against the start: the largest joint angle apart (root excluded)
-    q, q0 = np.asarray(human.q()), poses[0]
+    q = np.asarray(human.q())
     error = 0.0
     for name, i in INDEX.items():
         if name.startswith("root"):
             continue
         if name.endswith(":qw"):
-            a, b = q[i:i + 4], q0[i:i + 4]
-            error = max(error, 2.0 * math.acos(min(1.0, abs(float(np.dot(a, b))))))
+            dot = abs(float(np.dot(q[i:i + 4], stand[i:i + 4])))
+            error = max(error, 2.0 * math.acos(min(1.0, dot)))
         elif ":q" not in name:
-            error = max(error, abs(float(q[i] - q0[i])))
+            error = max(error, abs(float(q[i] - stand[i])))
     return dict(drop=z0 - lowest, min_margin=min_margin, others=others,
                 final_error_deg=math.degrees(error), rtf=world.time / wall,
                 fallen=float(human.center_of_mass()[2]) < 0.5)
@@ -166,13 +198,13 @@ def run(world, depths, poses, every=10):
 if __name__ == "__main__":
     world = choreo.World(dt=DT)
     world.use_integrator("choreo.integrators.semi_implicit_euler")
-    depths, poses = build(world)
+    stand, deep = build(world)
     world.camera(eye=(2.4, -2.4, 1.3), target=(0.0, 0.0, 0.6))
     world.record("crouch.chrec", every=20)
-    r = run(world, depths, poses)
+    r = run(world, stand)
     print(f"t = {world.time:.2f} s, {world.step_count} steps of {DT} s")
-    print(f"pelvis drop {r['drop']:.3f} m (solved deepest pose: "
-          f"{poses[0][INDEX['root:z']] - poses[-1][INDEX['root:z']]:.3f} m)")
+    print(f"pelvis drop {r['drop']:.3f} m (the deepest solved pose: "
+          f"{stand[INDEX['root:z']] - deep[INDEX['root:z']]:.3f} m)")
     print(f"smallest margin of the centre of mass inside the support polygon {r['min_margin']:.3f} m")
     print(f"lowest point of anything but the soles {r['others']:.3f} m above the ground")
     print(f"final pose within {r['final_error_deg']:.2f} deg of the start, "

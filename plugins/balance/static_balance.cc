@@ -282,7 +282,7 @@ sdk::Ability* StaticBalance::FindAbility(std::string_view id) {
 }
 
 sdk::StateLayout StaticBalance::Layout() const {
-  return {0, 0, BalanceAux::kHull + 2 * static_cast<int32_t>(contacts_.size())};
+  return {0, 0, BalanceAux::kHull + 3 * static_cast<int32_t>(contacts_.size())};
 }
 
 void StaticBalance::InitState(sdk::StateView state) const {
@@ -304,19 +304,27 @@ sdk::Status StaticBalance::Prepare(sdk::PrepareContext& scene) {
   return sdk::Status::Ok();
 }
 
-void StaticBalance::SupportPolygon(const sdk::Kinematics<double>& kin,
+bool StaticBalance::InSupport(const sdk::Kinematics<double>& kin, size_t k,
+                              const double* flags) const {
+  if (flags) return flags[k] > 0.5;
+  const sdk::ContactPoint& cp = model_->contacts[static_cast<size_t>(contacts_[k])];
+  return sdk::PointPosition(kin, cp.body, cp.position).z() - cp.radius < settings_.contact_height;
+}
+
+void StaticBalance::SupportPolygon(const sdk::Kinematics<double>& kin, const double* flags,
                                    std::vector<Eigen::Vector2d>& out) const {
   thread_local std::vector<Eigen::Vector2d> points;
   points.clear();
-  for (int c : contacts_) {
-    const sdk::ContactPoint& cp = model_->contacts[static_cast<size_t>(c)];
-    const Eigen::Vector3d x = sdk::PointPosition(kin, cp.body, cp.position);
-    if (x.z() - cp.radius < settings_.contact_height) points.push_back(Xy(x));
+  for (size_t k = 0; k < contacts_.size(); ++k) {
+    if (!InSupport(kin, k, flags)) continue;
+    const sdk::ContactPoint& cp = model_->contacts[static_cast<size_t>(contacts_[k])];
+    points.push_back(Xy(sdk::PointPosition(kin, cp.body, cp.position)));
   }
   ConvexHull(points, out);
 }
 
-void StaticBalance::PlanForces(const sdk::Kinematics<double>& kin, const Eigen::Vector3d& com,
+void StaticBalance::PlanForces(const sdk::Kinematics<double>& kin, const double* flags,
+                               const Eigen::Vector3d& com,
                                const std::vector<Eigen::Vector2d>& hull,
                                const Eigen::Vector2d& cop_offset,
                                const Eigen::Vector2d& cmp_offset,
@@ -336,10 +344,10 @@ void StaticBalance::PlanForces(const sdk::Kinematics<double>& kin, const Eigen::
   thread_local std::vector<int> count;
   centre.assign(feet_.size(), Eigen::Vector2d::Zero());
   count.assign(feet_.size(), 0);
-  for (int ci : contacts_) {
-    const sdk::ContactPoint& cp = model_->contacts[static_cast<size_t>(ci)];
+  for (size_t k = 0; k < contacts_.size(); ++k) {
+    if (!InSupport(kin, k, flags)) continue;
+    const sdk::ContactPoint& cp = model_->contacts[static_cast<size_t>(contacts_[k])];
     const Eigen::Vector3d x = sdk::PointPosition(kin, cp.body, cp.position);
-    if (x.z() - cp.radius >= settings_.contact_height) continue;
     const size_t f = static_cast<size_t>(std::find(feet_.begin(), feet_.end(), cp.body) - feet_.begin());
     centre[f] += Xy(x);
     ++count[f];
@@ -383,13 +391,17 @@ void StaticBalance::ForcesAt(const sdk::ForceQuery& query, sdk::ForceReport& out
   thread_local std::vector<Eigen::Vector2d> hull;
   sdk::ForwardKinematics(*model_, query.q, kin);
   const Eigen::Vector3d com = sdk::CenterOfMass(*model_, kin);
-  SupportPolygon(kin, hull);
   Eigen::Vector2d cop_offset = Eigen::Vector2d::Zero(), cmp_offset = Eigen::Vector2d::Zero();
-  if (query.own.aux.size() >= static_cast<size_t>(BalanceAux::kHull)) {
-    cop_offset = {query.own.aux[BalanceAux::kCopOffset], query.own.aux[BalanceAux::kCopOffset + 1]};
-    cmp_offset = {query.own.aux[BalanceAux::kCmpOffset], query.own.aux[BalanceAux::kCmpOffset + 1]};
+  const double* flags = nullptr;
+  const std::span<const double> own = query.own.aux;
+  if (own.size() == static_cast<size_t>(Layout().naux)) {
+    cop_offset = {own[BalanceAux::kCopOffset], own[BalanceAux::kCopOffset + 1]};
+    cmp_offset = {own[BalanceAux::kCmpOffset], own[BalanceAux::kCmpOffset + 1]};
+    // the support of the last Compute; none yet (the initial state) = by height at q
+    if (own[BalanceAux::kHullCount] > 0.0) flags = own.data() + BalanceAux::kHull + 2 * contacts_.size();
   }
-  PlanForces(kin, com, hull, cop_offset, cmp_offset, out.forces);
+  SupportPolygon(kin, flags, hull);
+  PlanForces(kin, flags, com, hull, cop_offset, cmp_offset, out.forces);
 }
 
 void StaticBalance::Compute(const sdk::StepContext& ctx, sdk::StateView state,
@@ -400,7 +412,11 @@ void StaticBalance::Compute(const sdk::StepContext& ctx, sdk::StateView state,
   sdk::BodyVelocities(m, kin_, body.v.data(), vel_);
   const Eigen::Vector3d com = sdk::CenterOfMass(m, kin_);
   const Eigen::Vector3d com_vel = sdk::LinearMomentum(m, kin_, vel_) / mass_;
-  SupportPolygon(kin_, hull_);
+  // the support now: the foot contact points within contact_height of the ground
+  std::span<double> aux = state.aux;
+  double* flags = aux.data() + BalanceAux::kHull + 2 * contacts_.size();
+  for (size_t k = 0; k < contacts_.size(); ++k) flags[k] = InSupport(kin_, k, nullptr) ? 1.0 : 0.0;
+  SupportPolygon(kin_, flags, hull_);
 
   // the wanted CoM acceleration −k_p (c − c_ref) − k_d ċ, realised by the linear inverted
   // pendulum c̈ = ω0² (c − p): the pivot p = c + (k_p (c − c_ref) + k_d ċ)/ω0²
@@ -417,7 +433,6 @@ void StaticBalance::Compute(const sdk::StepContext& ctx, sdk::StateView state,
   }
   if (settings_.strategy == Strategy::kAnkle) pivot = cop;
 
-  std::span<double> aux = state.aux;
   for (int k = 0; k < 3; ++k) {
     aux[BalanceAux::kCom + k] = com[k];
     aux[BalanceAux::kComVel + k] = com_vel[k];
@@ -441,7 +456,7 @@ void StaticBalance::Compute(const sdk::StepContext& ctx, sdk::StateView state,
   if (!torque_.bound()) return;
   // the plan's static torques τ = g(q) − Jᵀf at the current state
   forces_.clear();
-  PlanForces(kin_, com, hull_, {aux[BalanceAux::kCopOffset], aux[BalanceAux::kCopOffset + 1]},
+  PlanForces(kin_, flags, com, hull_, {aux[BalanceAux::kCopOffset], aux[BalanceAux::kCopOffset + 1]},
              {aux[BalanceAux::kCmpOffset], aux[BalanceAux::kCmpOffset + 1]}, forces_);
   const size_t nv = static_cast<size_t>(m.nv);
   double* g = tau_.data();

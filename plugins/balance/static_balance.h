@@ -53,7 +53,8 @@ struct StaticBalanceSettings {
 };
 
 /// The aux state of the controller (written by Compute; probes and ForcesAt read it). Indices
-/// into the aux array; the support polygon's vertices follow kHull.
+/// into the aux array; the support polygon's vertices follow kHull (2 per foot contact point),
+/// then one flag per foot contact point (1 = in support at the last Compute).
 struct BalanceAux {
   static constexpr int kCom = 0;         ///< CoM, world, m (3)
   static constexpr int kComVel = 3;      ///< CoM velocity, world, m/s (3)
@@ -87,17 +88,20 @@ class StaticBalance final : public sdk::Controller, public sdk::ForceSourceAbili
   // ---- sdk::ForceSourceAbility ----
   const sdk::ObjectRef& ForceTarget() const override { return target_; }
   /// The planned ground reactions at query.q, from the CoP and force-line offsets in query.own
-  /// (none: the CoP under the CoM); nothing when no foot contact point is within contact_height
-  /// of the ground at q. Thread safe; allocates.
+  /// (none: the CoP under the CoM). The support is the contact points in support at the last
+  /// Compute, wherever q puts them (so that the forces are continuous in q: a prediction may
+  /// lift a foot a little), or, before the first Compute, those within contact_height of the
+  /// ground at q; nothing without support. Thread safe; allocates.
   void ForcesAt(const sdk::ForceQuery& query, sdk::ForceReport& out) const override;
   /// False: the ground applies these forces; the controller only tells estimators about them.
   bool Applied() const override { return false; }
 
   /// The foot bodies, in the order given.
   const std::vector<int>& FootBodies() const { return feet_; }
-  /// The convex hull (counter-clockwise) of the feet's contact points lower than contact_height
-  /// at q, projected on the ground; `out` is cleared first.
-  void SupportPolygon(const sdk::Kinematics<double>& kin,
+  /// The convex hull (counter-clockwise) of the feet's contact points in support at q, projected
+  /// on the ground: those flagged in `flags` (one per foot contact point), or without flags those
+  /// lower than contact_height; `out` is cleared first.
+  void SupportPolygon(const sdk::Kinematics<double>& kin, const double* flags,
                       std::vector<Eigen::Vector2d>& out) const;
 
  protected:
@@ -105,7 +109,10 @@ class StaticBalance final : public sdk::Controller, public sdk::ForceSourceAbili
 
  private:
   // the plan's forces at a configuration whose kinematics and CoM are given
-  void PlanForces(const sdk::Kinematics<double>& kin, const Eigen::Vector3d& com,
+  // whether foot contact point k (index into contacts_) is in support
+  bool InSupport(const sdk::Kinematics<double>& kin, size_t k, const double* flags) const;
+  void PlanForces(const sdk::Kinematics<double>& kin, const double* flags,
+                  const Eigen::Vector3d& com,
                   const std::vector<Eigen::Vector2d>& hull, const Eigen::Vector2d& cop_offset,
                   const Eigen::Vector2d& cmp_offset,
                   std::vector<sdk::ExternalForce<double>>& out) const;
