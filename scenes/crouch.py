@@ -148,16 +148,18 @@ def animation():
     return poses
 
 
-def build(world):
+def build(world, compensation="all"):
     """Adds the human in the standing pose, its balance and its actuator; returns the standing
-    and the deepest pose."""
+    and the deepest pose. compensation = "gravity" leaves the ground reactions out of the
+    actuator's estimate (the control case: the crouch then falls)."""
     stand, deep = solve(0.0), solve(1.0)
     world.add("choreo.articulated.character", name="human", model="human", q0=list(stand))
     world.add("choreo.balance.static", name="balance", target="human",
               reference=(COM_AHEAD - CENTROID, 0.0))
     world.add("choreo.antagonistic.actuator", name="drive", target="human",
               joints=" ".join(j for j, _ in DRIVE), tension=[k for _, ks in DRIVE for k in ks],
-              compensation="all", loads="balance", update="sample", damping_mode="ratio",
+              compensation=compensation, loads="balance" if compensation == "all" else "",
+              update="sample", damping_mode="ratio",
               damping=DAMPING, stability="allow",
               animation=animation())
     return stand, deep
