@@ -59,7 +59,8 @@ def pose(depth, hip):
     ankle, knee = depth * ANKLE, KNEE_REST + depth * (KNEE - KNEE_REST)
     pitch = hip - knee + ankle
     q[INDEX["root:qw"]:INDEX["root:qw"] + 4] = about_y(pitch)
-    for j, a in (("lumbar", depth * SPINE), ("thoracic", depth * SPINE), ("neck", -2 * depth * SPINE)):
+    spine = (("lumbar", depth * SPINE), ("thoracic", depth * SPINE), ("neck", -2 * depth * SPINE))
+    for j, a in spine:
         q[INDEX[f"{j}:qw"]:INDEX[f"{j}:qw"] + 4] = about_y(a)
     for s in ("l", "r"):
         q[INDEX[f"hip_{s}:qw"]:INDEX[f"hip_{s}:qw"] + 4] = about_y(-hip)
@@ -207,7 +208,8 @@ if __name__ == "__main__":
     print(f"t = {world.time:.2f} s, {world.step_count} steps of {DT} s")
     print(f"pelvis drop {r['drop']:.3f} m (the deepest solved pose: "
           f"{stand[INDEX['root:z']] - deep[INDEX['root:z']]:.3f} m)")
-    print(f"smallest margin of the centre of mass inside the support polygon {r['min_margin']:.3f} m")
+    print(f"smallest margin of the centre of mass inside the support polygon "
+          f"{r['min_margin']:.3f} m")
     print(f"lowest point of anything but the soles {r['others']:.3f} m above the ground")
     print(f"final pose within {r['final_error_deg']:.2f} deg of the start, "
           f"real-time factor {r['rtf']:.2f}")

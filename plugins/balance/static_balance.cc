@@ -12,7 +12,9 @@
 namespace choreo::balance {
 namespace {
 
-double Cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); }
+double Cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  return a.x() * b.y() - a.y() * b.x();
+}
 
 // distance from p to the segment a–b
 double SegmentDistance(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& p,
@@ -114,7 +116,8 @@ double SignedDistance(const std::vector<Eigen::Vector2d>& hull, const Eigen::Vec
   }
   if (is_inside) return inside;
   double outside = std::numeric_limits<double>::infinity();
-  for (size_t i = 0; i < n; ++i) outside = std::min(outside, SegmentDistance(hull[i], hull[(i + 1) % n], p));
+  for (size_t i = 0; i < n; ++i)
+    outside = std::min(outside, SegmentDistance(hull[i], hull[(i + 1) % n], p));
   return -outside;
 }
 
@@ -324,17 +327,16 @@ void StaticBalance::SupportPolygon(const sdk::Kinematics<double>& kin, const dou
 }
 
 void StaticBalance::PlanForces(const sdk::Kinematics<double>& kin, const double* flags,
-                               const Eigen::Vector3d& com,
-                               const std::vector<Eigen::Vector2d>& hull,
-                               const Eigen::Vector2d& cop_offset,
-                               const Eigen::Vector2d& cmp_offset,
+                               const Eigen::Vector3d& com, const std::vector<Eigen::Vector2d>& hull,
+                               const Eigen::Vector2d& cop_offset, const Eigen::Vector2d& cmp_offset,
                                std::vector<sdk::ExternalForce<double>>& out) const {
   if (hull.empty()) return;
   const Eigen::Vector2d c = Xy(com);
   const Eigen::Vector2d cop = ClampToPolygon(hull, c + cop_offset, settings_.cop_margin);
   // the force's line runs from the pivot on the ground through the CoM: vertical part m g, so
   // the CoM is held up, horizontal part m g (c − pivot)/h, the linear inverted pendulum's push
-  const Eigen::Vector2d pivot = settings_.strategy == Strategy::kAnkleHip ? Eigen::Vector2d(c + cmp_offset) : cop;
+  const Eigen::Vector2d pivot =
+      settings_.strategy == Strategy::kAnkleHip ? Eigen::Vector2d(c + cmp_offset) : cop;
   const double h = std::max(com.z(), 1e-3);
   const Eigen::Vector2d horizontal = mass_ * gravity_ * (c - pivot) / h;
   const Eigen::Vector3d total(horizontal.x(), horizontal.y(), mass_ * gravity_);
@@ -348,7 +350,8 @@ void StaticBalance::PlanForces(const sdk::Kinematics<double>& kin, const double*
     if (!InSupport(kin, k, flags)) continue;
     const sdk::ContactPoint& cp = model_->contacts[static_cast<size_t>(contacts_[k])];
     const Eigen::Vector3d x = sdk::PointPosition(kin, cp.body, cp.position);
-    const size_t f = static_cast<size_t>(std::find(feet_.begin(), feet_.end(), cp.body) - feet_.begin());
+    const size_t f =
+        static_cast<size_t>(std::find(feet_.begin(), feet_.end(), cp.body) - feet_.begin());
     centre[f] += Xy(x);
     ++count[f];
   }
@@ -367,7 +370,8 @@ void StaticBalance::PlanForces(const sdk::Kinematics<double>& kin, const double*
   w.assign(on.size(), 1.0 / static_cast<double>(on.size()));
   if (on.size() == 2) {
     const Eigen::Vector2d a = centre[on[0]], d = centre[on[1]] - a;
-    const double s = d.squaredNorm() > 0.0 ? std::clamp((cop - a).dot(d) / d.squaredNorm(), 0.0, 1.0) : 0.5;
+    const double s =
+        d.squaredNorm() > 0.0 ? std::clamp((cop - a).dot(d) / d.squaredNorm(), 0.0, 1.0) : 0.5;
     w[0] = 1.0 - s;
     w[1] = s;
   }
@@ -398,7 +402,8 @@ void StaticBalance::ForcesAt(const sdk::ForceQuery& query, sdk::ForceReport& out
     cop_offset = {own[BalanceAux::kCopOffset], own[BalanceAux::kCopOffset + 1]};
     cmp_offset = {own[BalanceAux::kCmpOffset], own[BalanceAux::kCmpOffset + 1]};
     // the support of the last Compute; none yet (the initial state) = by height at q
-    if (own[BalanceAux::kHullCount] > 0.0) flags = own.data() + BalanceAux::kHull + 2 * contacts_.size();
+    if (own[BalanceAux::kHullCount] > 0.0)
+      flags = own.data() + BalanceAux::kHull + 2 * contacts_.size();
   }
   SupportPolygon(kin, flags, hull);
   PlanForces(kin, flags, com, hull, cop_offset, cmp_offset, out.forces);
@@ -456,12 +461,14 @@ void StaticBalance::Compute(const sdk::StepContext& ctx, sdk::StateView state,
   if (!torque_.bound()) return;
   // the plan's static torques τ = g(q) − Jᵀf at the current state
   forces_.clear();
-  PlanForces(kin_, flags, com, hull_, {aux[BalanceAux::kCopOffset], aux[BalanceAux::kCopOffset + 1]},
+  PlanForces(kin_, flags, com, hull_,
+             {aux[BalanceAux::kCopOffset], aux[BalanceAux::kCopOffset + 1]},
              {aux[BalanceAux::kCmpOffset], aux[BalanceAux::kCmpOffset + 1]}, forces_);
   const size_t nv = static_cast<size_t>(m.nv);
   double* g = tau_.data();
   double* jf = tau_.data() + nv;
-  sdk::GeneralizedGravity<double>(m, body.q.data(), Eigen::Vector3d(ctx.gravity.x, ctx.gravity.y, ctx.gravity.z), ws_, g);
+  sdk::GeneralizedGravity<double>(
+      m, body.q.data(), Eigen::Vector3d(ctx.gravity.x, ctx.gravity.y, ctx.gravity.z), ws_, g);
   std::fill(jf, jf + nv, 0.0);
   sdk::AddGeneralizedForce(m, body.q.data(), forces_, ws_, jf);
   std::span<double> tau = commands[torque_];
@@ -488,7 +495,8 @@ void StaticBalance::DescribeInterface(sdk::Interface& out) {
       v.shape = {3};
     };
   };
-  out.probes.push_back({"com", "The character's centre of mass (3, world, m).", vec3(BalanceAux::kCom), true});
+  out.probes.push_back(
+      {"com", "The character's centre of mass (3, world, m).", vec3(BalanceAux::kCom), true});
   out.probes.push_back({"com_velocity", "The centre of mass's velocity (3, world, m/s).",
                         vec3(BalanceAux::kComVel), false});
   out.probes.push_back({"cop", "The planned centre of pressure (3, world, m; on the ground z = 0).",

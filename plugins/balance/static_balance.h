@@ -11,11 +11,10 @@
 // Herr 2005), so the torques it implies turn the trunk about the hips.
 #pragma once
 
+#include <Eigen/Core>
 #include <array>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "choreo/sdk/character_interface.h"
 #include "choreo/sdk/controller.h"
@@ -34,14 +33,14 @@ enum class Strategy : int {
 /// The parameters of choreo.balance.static (Fields() names, bounds and docs; defaults are the
 /// initialisers).
 struct StaticBalanceSettings {
-  sdk::ObjectRef target;     ///< the character simulator (free root, contact points on its feet)
-  std::string feet;          ///< foot body names, spaces or commas ("" = sdk::DefaultFeet)
+  sdk::ObjectRef target;  ///< the character simulator (free root, contact points on its feet)
+  std::string feet;       ///< foot body names, spaces or commas ("" = sdk::DefaultFeet)
   /// m, where the CoM's ground projection is wanted, relative to the support polygon's centroid
   /// (world x, y)
   glm::dvec2 reference{0.0, 0.0};
-  double stiffness = 4.0;    ///< 1/s², ωn² of the CoM's wanted return to the reference
-  double damping = 4.0;      ///< 1/s, 2ζωn of the CoM's wanted return
-  double cop_margin = 0.02;  ///< m, how far inside the polygon edge the CoP stays
+  double stiffness = 4.0;        ///< 1/s², ωn² of the CoM's wanted return to the reference
+  double damping = 4.0;          ///< 1/s, 2ζωn of the CoM's wanted return
+  double cop_margin = 0.02;      ///< m, how far inside the polygon edge the CoP stays
   double contact_height = 0.02;  ///< m, a foot contact point lower than this is in support
   Strategy strategy = Strategy::kAnkle;
   /// Also add the plan's static joint torques at the current state to the target's torque slot
@@ -112,9 +111,8 @@ class StaticBalance final : public sdk::Controller, public sdk::ForceSourceAbili
   // whether foot contact point k (index into contacts_) is in support
   bool InSupport(const sdk::Kinematics<double>& kin, size_t k, const double* flags) const;
   void PlanForces(const sdk::Kinematics<double>& kin, const double* flags,
-                  const Eigen::Vector3d& com,
-                  const std::vector<Eigen::Vector2d>& hull, const Eigen::Vector2d& cop_offset,
-                  const Eigen::Vector2d& cmp_offset,
+                  const Eigen::Vector3d& com, const std::vector<Eigen::Vector2d>& hull,
+                  const Eigen::Vector2d& cop_offset, const Eigen::Vector2d& cmp_offset,
                   std::vector<sdk::ExternalForce<double>>& out) const;
 
   StaticBalanceSettings settings_;

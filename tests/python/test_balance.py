@@ -18,7 +18,8 @@ def has(type_id):
 
 
 def crouch_scene():
-    spec = importlib.util.spec_from_file_location("crouch", os.path.join(SOURCE_DIR, "scenes", "crouch.py"))
+    path = os.path.join(SOURCE_DIR, "scenes", "crouch.py")
+    spec = importlib.util.spec_from_file_location("crouch", path)
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
     return module
@@ -57,16 +58,18 @@ class BadInputTest(unittest.TestCase):
         world = choreo.World(dt=1e-3)
         world.add("choreo.articulated.character", name="arm", model="rig_arm2")
         world.add("choreo.balance.static", name="balance", target="arm")
-        with self.assertRaisesRegex(choreo.SceneError,
-                                    r"parameter 'target' = 'arm': model 'rig_arm2' has no free root"):
+        with self.assertRaisesRegex(
+                choreo.SceneError,
+                r"parameter 'target' = 'arm': model 'rig_arm2' has no free root"):
             world.step(1)
 
     def test_unknown_feet(self):
         world = choreo.World(dt=1e-3)
         world.add("choreo.articulated.character", name="human", model="human")
         world.add("choreo.balance.static", name="balance", target="human", feet="foot_l hoof")
-        with self.assertRaisesRegex(choreo.SceneError,
-                                    r"parameter 'feet' = 'foot_l hoof': model 'human' has no body 'hoof'"):
+        with self.assertRaisesRegex(
+                choreo.SceneError,
+                r"parameter 'feet' = 'foot_l hoof': model 'human' has no body 'hoof'"):
             world.step(1)
 
 

@@ -6,6 +6,8 @@
 // law, saturates at the polygon's edge less the margin, and with ankle_hip the rest becomes a
 // horizontal force; the feed-forward torques are inverse dynamics at rest with the plan's forces;
 // bad targets and feet are refused with messages naming them.
+#include "../static_balance.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -13,7 +15,6 @@
 #include <string>
 #include <vector>
 
-#include "../static_balance.h"
 #include "choreo/sdk/dynamics.h"
 #include "choreo/sdk/kinematics.h"
 
@@ -130,7 +131,9 @@ struct Rig {
     balance.ForcesAt(query, report);
     return report.forces;
   }
-  Eigen::Vector3d Com() const { return sdk::ComputeMomentum(model, q.data(), v.data()).center_of_mass; }
+  Eigen::Vector3d Com() const {
+    return sdk::ComputeMomentum(model, q.data(), v.data()).center_of_mass;
+  }
   Eigen::Vector2d Cop() const { return {aux[BalanceAux::kCop], aux[BalanceAux::kCop + 1]}; }
   // leans the whole body forward by `angle` about the ankles' line: the root pitched, the ankles
   // dorsiflexed by as much, so the feet stay flat (and within a few mm of the ground)
