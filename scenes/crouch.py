@@ -202,7 +202,7 @@ if __name__ == "__main__":
     world = choreo.World(dt=DT)
     world.use_integrator("choreo.integrators.semi_implicit_euler")
     stand, deep = build(world)
-    world.camera(eye=(2.4, -2.4, 1.3), target=(0.0, 0.0, 0.6))
+    world.camera(eye=(1.6, -1.9, 1.0), target=(0.05, 0.0, 0.5))
     world.record("crouch.chrec", every=20)
     r = run(world, stand)
     print(f"t = {world.time:.2f} s, {world.step_count} steps of {DT} s")
