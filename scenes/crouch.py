@@ -31,7 +31,7 @@ STAND, DOWN, HOLD, UP, SETTLE = 0.5, 2.0, 1.0, 2.0, 0.5  # s: 6 s in all
 # little, the shoulders flexed (the arms forward of the leaning trunk); the hips are solved
 ANKLE, KNEE, SPINE, ARMS = 0.33, 1.50, 0.15, 0.8  # rad
 # knees and elbows never straight: a joint held at its limit meets the limit's spring as well as
-# the drive's, and the two together are too stiff for the step on the light forearm
+# the drive's (with the PD stand-in, elbows held straight blew up 1.3 s into the crouch)
 KNEE_REST, ELBOW = 0.05, 0.3  # rad
 # where every pose puts the centre of mass, relative to the ankles (m forward): the crouch cannot
 # bring it further forward than about 4 cm without folding the hips past 120°, so the standing
