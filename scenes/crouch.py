@@ -161,8 +161,7 @@ def build(world, compensation="all"):
               joints=" ".join(j for j, _ in DRIVE), tension=[k for _, ks in DRIVE for k in ks],
               compensation=compensation, loads="balance" if compensation == "all" else "",
               update="sample", damping_mode="ratio",
-              damping=DAMPING, stability="allow",
-              animation=animation())
+              damping=DAMPING, animation=animation())
     return stand, deep
 
 

@@ -364,9 +364,18 @@ sdk::Status ActuatorController::Prepare(sdk::PrepareContext& scene) {
       loads_.push_back(load);
     }
   }
+  const Eigen::VectorXd q0 = model_->NeutralQ();
   if (settings_.damping_mode == DampingMode::kZeta) {
-    const Eigen::VectorXd q0 = model_->NeutralQ();
     sdk::MassMatrix<double>(*model_, q0.data(), ws_, mass_);
+  }
+  // the largest tension a step carries per DOF, the ceiling of the stability raise
+  const double dt = host_->TimeStep();
+  if (dt > 0.0) {
+    const Eigen::VectorXd inertia = sdk::EffectiveInertias(*model_, q0.data());
+    carried_.resize(dofs_->size());
+    for (size_t d = 0; d < dofs_->size(); ++d) {
+      carried_[d] = 0.04 * inertia[dofs_->dofs()[d].v] / (dt * dt);
+    }
   }
   CheckStep();
   return sdk::Status::Ok();
@@ -509,15 +518,29 @@ bool ActuatorController::CheckStability(const sdk::StepContext& ctx, const doubl
   }
   if (list.empty()) list = "the DOFs together (diag(K) - dE/dq is not positive definite)";
   if (settings_.stability == StabilityPolicy::kRaise) {
+    // raised, but never past what the step carries (ω_n·dt ≤ 0.2, G4): on a free-root character
+    // the test holds the root still, which for legs carrying ground reactions can ask for far
+    // more than the real body needs
+    asked_.assign(tension, tension + n);
+    const std::vector<double>& asked = asked_;
+    auto cap = [&](size_t i, double k) {
+      const double limit = carried_.empty() ? k : std::max(asked[i], carried_[i]);
+      return std::min(k, limit);
+    };
     for (size_t i = 0; i < n; ++i) {
       const double bound = jacobian_(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(i));
-      if (tension[i] <= bound) tension[i] = 1.2 * bound;
+      if (tension[i] <= bound) tension[i] = cap(i, 1.2 * bound);
     }
-    for (int iter = 0; iter < 40 && !positive(tension); ++iter) {
-      for (size_t i = 0; i < n; ++i) tension[i] = std::max(1.25 * tension[i], 1e-6);
-    }
+    bool capped = false;
+    for (size_t i = 0; i < n; ++i)
+      capped = capped || (!carried_.empty() && tension[i] >= carried_[i] && tension[i] > asked[i]);
     Warn(std::string("unstable request ") + when + ": " + list +
-         "; tension raised to 1.2 dE/dtheta (stability = raise; 'allow' keeps it)");
+         "; the DOFs below their bound raised to 1.2 dE/dtheta (G9; stability = raise; 'allow' "
+         "keeps them)" +
+         (positive(tension) ? "" : "; the DOFs together still fail the test") +
+         (capped ? "; some only up to what the step carries (omega_n * dt = 0.2): still unstable "
+                   "by this test, which holds a free root still"
+                 : ""));
   } else {
     Warn(std::string("unstable request ") + when + ": " + list +
              " (the pose can fall to another equilibrium; kept: stability = " +

@@ -164,8 +164,11 @@ class ActuatorController final : public sdk::Controller {
   // scratch, sized once (Compute must not allocate)
   std::vector<double> q_, theta_, theta_dot_, load_, e_, tau_, torque_, k_;
   std::vector<double> theta_eval_, theta_end_, progress_, e_plus_, e_minus_, q_eval_;
-  Eigen::MatrixXd jacobian_;  // ∂E/∂θ of the last stability test
-  std::vector<char> warned_;  // per DOF: the infeasible-request warning was given
+  Eigen::MatrixXd jacobian_;   // ∂E/∂θ of the last stability test
+  std::vector<char> warned_;   // per DOF: the infeasible-request warning was given
+  std::vector<double> asked_;  // scratch of the stability raise
+  std::vector<double>
+      carried_;  // per DOF: 0.04·I/dt², the tension a step carries (omega_n·dt = 0.2)
   bool pending_tension_ = false, pending_angle_ = false, pending_animation_ = false;
   sdk::DynamicsWorkspace<double> ws_;
   sdk::MatrixXT<double> mass_;
