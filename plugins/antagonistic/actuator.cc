@@ -388,7 +388,7 @@ void ActuatorController::CheckStep() const {
   if (dt <= 0.0) return;
   const Eigen::VectorXd q0 = model_->NeutralQ();
   const Eigen::VectorXd inertia = sdk::EffectiveInertias(*model_, q0.data());
-  double worst = 0.0, needed = dt;
+  double worst = 0.0, needed = dt, worst_omega = 0.0, worst_damper = 0.0;
   std::string name;
   for (size_t d = 0; d < dofs_->size(); ++d) {
     double k = tension_[d];
@@ -400,22 +400,24 @@ void ActuatorController::CheckStep() const {
       }
     }
     const double I = inertia[dofs_->dofs()[d].v];
-    const double omega = std::sqrt(k / I);
-    const double kd = DamperOf(k, d);
-    const double ratio = std::max(omega * dt / 0.2, kd * dt / (0.5 * I));
-    if (ratio > worst) worst = ratio, name = dofs_->dofs()[d].name;
+    const double omega_dt = std::sqrt(k / I) * dt, damper_dt = DamperOf(k, d) * dt / I;
+    const double ratio = std::max(omega_dt / 0.2, damper_dt / 0.5);
+    if (ratio > worst) {
+      worst = ratio, name = dofs_->dofs()[d].name;
+      worst_omega = omega_dt, worst_damper = damper_dt;
+    }
     needed = std::min(needed, dt / std::max(ratio, 1.0));
   }
+  const std::string numbers = "omega_n * dt = " + Num(worst_omega) +
+                              " (carried: <= 0.2), k_d * dt / I = " + Num(worst_damper) +
+                              " (carried: <= 0.5), I = 1/(H^-1)_ii";
   if (worst > 1.0) {
-    Warn("DOF '" + name + "' is stiffer than a step of " + Num(dt) +
-         " s carries (omega_n * dt = " + Num(0.2 * worst) +
-         " > 0.2 or k_d * dt > I/2, I = 1/(H^-1)_ii); the gains are kept as asked: use a step "
-         "of at most " +
-         Num(needed) + " s or an implicit integrator (G4)");
+    Warn("DOF '" + name + "' is stiffer than a step of " + Num(dt) + " s carries: " + numbers +
+         "; the gains are kept as asked: use a step of at most " + Num(needed) +
+         " s or an implicit integrator (G4)");
   } else if (host_) {
     Warn("drives " + std::to_string(dofs_->size()) + " DOFs of '" + settings_.target.name +
-             "'; stiffest '" + name + "' at omega_n * dt = " + Num(0.2 * worst) +
-             " (<= 0.2), step " + Num(dt) + " s",
+             "' with a step of " + Num(dt) + " s; stiffest DOF '" + name + "': " + numbers,
          sdk::LogLevel::kInfo);
   }
 }

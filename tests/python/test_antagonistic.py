@@ -347,6 +347,18 @@ class AntagonisticInputTest(TempDirMixin, unittest.TestCase):
         self.assertEqual(r.returncode, 0, r.stderr)
         self.assertIn("unstable request at the start: DOF 'hinge' K = 10.2 <= dE/dtheta = 12.74", r.stderr)
 
+    def test_gains_the_step_does_not_carry_are_kept_and_reported(self):
+        # G4: K = 1e6 on rig P (I = 0.6) at dt = 1e-3 gives ω_n·dt = 1.29; the actuator keeps the
+        # gains and names the step that would carry them (0.2/ω_n = 1.5e-4 s and I/(2 k_d) = 3e-6 s)
+        r = self.run_scene("a = world.add('choreo.antagonistic.actuator', target=arm, "
+                           "angle=[0.5], tension=[1e6])\nworld.run(until=0.001)\n"
+                           "print('K %.0f' % world.get(a).stiffness()[0])\n")
+        self.assertIn("DOF 'hinge' is stiffer than a step of 0.001 s carries", r.stderr)
+        self.assertIn("omega_n * dt = 1.29099 (carried: <= 0.2)", r.stderr)
+        self.assertIn("use a step of at most 3e-06 s", r.stderr)
+        self.assertIn("damping_mode=paper", r.stderr)
+        self.assertIn("K 1000000", r.stdout)
+
 
 if __name__ == "__main__":
     unittest.main()
