@@ -296,6 +296,22 @@ class AntagonisticConformanceTest(unittest.TestCase):
             self.assertLess(float(np.max(np.abs(err))), 6.0)
             self.assertLess(over, 0.01)
 
+    def test_overlapping_poses_the_latest_owns_the_dof(self):
+        # G12: a pose started while another moves the same DOF takes it from the commanded angle
+        # of that moment; the DOFs it does not list keep following the first pose
+        anim = [{"time": 0.0, "duration": 1.0, "pose": [90 * D, 40 * D]},
+                {"time": 0.5, "duration": 0.5, "joints": "torso", "pose": [0.0],
+                 "transition": "linear"}]
+        w, body, act = rig("rig_torso_arm", [0.0, 0.0], gravity=(0.0, 0.0, 0.0), angle=[0.0, 0.0],
+                           tension=[3000.0, 3000.0], animation=anim)
+        w.step(5000)  # t = 0.5: the first pose's ease-in/out is half way (s = 0.5)
+        np.testing.assert_allclose(act.commanded(), [45 * D, 20 * D], atol=1e-3)
+        w.step(2500)  # t = 0.75: the torso half way from 45° to 0° on its linear ramp
+        self.assertAlmostEqual(act.commanded()[0], 22.5 * D, delta=2e-3)
+        w.step(12500)
+        np.testing.assert_allclose(body.q(), [0.0, 40 * D], atol=0.01 * D)
+        np.testing.assert_allclose(act.commanded(), [0.0, 40 * D], atol=1e-12)
+
 
 class AntagonisticInputTest(TempDirMixin, unittest.TestCase):
     HEADER = ("import choreo, math\nworld = choreo.World(dt=1e-3, ground=False)\n"
