@@ -67,6 +67,7 @@ sdk::FieldList<ArticulatedSettings> ArticulatedSettings::Fields() {
 ArticulatedCharacter::ArticulatedCharacter(const ArticulatedSettings& settings, sdk::Host& host)
     : ArticulatedCharacter(LoadOrThrow(settings, host), ContactOf(settings)) {
   host_ = &host;
+  self_.name = host.Name();
   sdk::Status ok = sdk::InitialCharacterState(model_, settings.character, q0_, v0_);
   if (!ok.ok()) throw sdk::Error(ok.message());
   const ArticulatedSettings defaults;
@@ -78,7 +79,8 @@ ArticulatedCharacter::ArticulatedCharacter(const ArticulatedSettings& settings, 
   FitToStep(host.TimeStep());
 }
 
-ArticulatedCharacter::ArticulatedCharacter(sdk::CharacterModel model, const ContactSettings& contact)
+ArticulatedCharacter::ArticulatedCharacter(sdk::CharacterModel model, const ContactSettings& contact,
+                                           double dt)
     : model_(std::move(model)), dyn_(model_), contact_(contact) {
   const Eigen::VectorXd n = model_.NeutralQ();
   q0_.assign(n.data(), n.data() + n.size());
@@ -90,7 +92,9 @@ ArticulatedCharacter::ArticulatedCharacter(sdk::CharacterModel model, const Cont
   for (const sdk::ContactPoint& c : model_.contacts) contact_link_.push_back(dyn_.BodyLink(c.body));
   tau_.assign(static_cast<size_t>(model_.nv), 0.0);
   dyn_.Resize(ws_);
-  FitToStep(0.0);
+  dyn_.Resize(query_ws_);
+  self_.name = model_.name;
+  FitToStep(dt);
 }
 
 void ArticulatedCharacter::FitToStep(double dt) {
@@ -231,34 +235,78 @@ void ArticulatedCharacter::JointForces(sdk::ConstStateView state, std::span<cons
   }
 }
 
+bool ArticulatedCharacter::ContactForce(size_t c, const double* anchor,
+                                        const DynamicsWorkspace& ws, Eigen::Vector3d& out_force,
+                                        Eigen::Vector3d& out_point) const {
+  const sdk::ContactPoint& cp = model_.contacts[c];
+  const int link = contact_link_[c];
+  const Eigen::Vector3d x =
+      ws.p[static_cast<size_t>(link)] + ws.R[static_cast<size_t>(link)] * cp.position;
+  for (const Plane& plane : planes_) {
+    const double depth = cp.radius - (x - plane.point).dot(plane.normal);
+    if (depth <= 0.0) continue;
+    const Eigen::Vector3d vel = dyn_.PointVelocity(ws, link, cp.position);
+    const double vn = vel.dot(plane.normal);
+    const double k = contact_k_[c], cd = contact_c_[c];
+    const double fn = std::max(0.0, k * depth - cd * vn);
+    const Eigen::Vector3d touch = x - cp.radius * plane.normal;  // lowest point of the sphere
+    const Eigen::Vector3d vt = vel - vn * plane.normal;
+    Eigen::Vector3d ft = -cd * vt;
+    if (anchor && anchor[3] > 0.0) {
+      Eigen::Vector3d d = touch - Eigen::Vector3d(anchor[0], anchor[1], anchor[2]);
+      d -= d.dot(plane.normal) * plane.normal;
+      ft -= k * d;
+    }
+    const double limit = plane.friction * contact_.friction_scale * fn;
+    const double len = ft.norm();
+    if (len > limit) ft *= limit / len;
+    out_force = fn * plane.normal + ft;
+    out_point = touch;
+    return true;  // one plane per contact point: the first it touches
+  }
+  return false;
+}
+
 void ArticulatedCharacter::ContactForces(sdk::ConstStateView state, DynamicsWorkspace& ws) const {
   if (!contact_.ground || planes_.empty()) return;
+  Eigen::Vector3d f, point;
   for (size_t c = 0; c < model_.contacts.size(); ++c) {
-    const sdk::ContactPoint& cp = model_.contacts[c];
-    const int link = contact_link_[c];
-    const Eigen::Vector3d x = ws.p[static_cast<size_t>(link)] + ws.R[static_cast<size_t>(link)] * cp.position;
     const double* anchor = state.aux.data() + kAuxPerContact * c;
-    for (const Plane& plane : planes_) {
-      const double depth = cp.radius - (x - plane.point).dot(plane.normal);
-      if (depth <= 0.0) continue;
-      const Eigen::Vector3d vel = dyn_.PointVelocity(ws, link, cp.position);
-      const double vn = vel.dot(plane.normal);
-      const double k = contact_k_[c], cd = contact_c_[c];
-      const double fn = std::max(0.0, k * depth - cd * vn);
-      const Eigen::Vector3d touch = x - cp.radius * plane.normal;  // lowest point of the sphere
-      const Eigen::Vector3d vt = vel - vn * plane.normal;
-      Eigen::Vector3d ft = -cd * vt;
-      if (anchor[3] > 0.0) {
-        Eigen::Vector3d d = touch - Eigen::Vector3d(anchor[0], anchor[1], anchor[2]);
-        d -= d.dot(plane.normal) * plane.normal;
-        ft -= k * d;
-      }
-      const double limit = plane.friction * contact_.friction_scale * fn;
-      const double len = ft.norm();
-      if (len > limit) ft *= limit / len;
-      dyn_.AddWorldForce(ws, link, touch, fn * plane.normal + ft);
-      break;  // one plane per contact point: the first it touches
+    if (ContactForce(c, anchor, ws, f, point)) dyn_.AddWorldForce(ws, contact_link_[c], point, f);
+  }
+}
+
+void ArticulatedCharacter::GroundForces(const double* q, const double* v,
+                                        std::span<const double> aux,
+                                        std::vector<sdk::ExternalForce<double>>& out) const {
+  const size_t nc = model_.contacts.size();
+  out.assign(nc, sdk::ExternalForce<double>{});
+  for (size_t c = 0; c < nc; ++c) out[c].body = model_.contacts[c].body;
+  if (!contact_.ground || planes_.empty() || nc == 0) return;
+  std::lock_guard<std::mutex> lock(query_mutex_);
+  if (!v) {
+    query_v_.assign(static_cast<size_t>(model_.nv), 0.0);
+    v = query_v_.data();
+  }
+  dyn_.Kinematics(q, v, query_ws_, true);
+  const bool anchors = aux.size() >= kAuxPerContact * nc;
+  for (size_t c = 0; c < nc; ++c) {
+    const double* anchor = anchors ? aux.data() + kAuxPerContact * c : nullptr;
+    if (!ContactForce(c, anchor, query_ws_, out[c].force, out[c].point)) {
+      // off the ground: no force, at the sphere's lowest point all the same
+      const int link = contact_link_[c];
+      out[c].point = query_ws_.p[static_cast<size_t>(link)] +
+                     query_ws_.R[static_cast<size_t>(link)] * model_.contacts[c].position;
+      out[c].point -= model_.contacts[c].radius * planes_.front().normal;
     }
+  }
+}
+
+void ArticulatedCharacter::ForcesAt(const sdk::ForceQuery& query, sdk::ForceReport& out) const {
+  std::vector<sdk::ExternalForce<double>> forces;
+  GroundForces(query.q, query.v, query.own.aux, forces);
+  for (const sdk::ExternalForce<double>& f : forces) {
+    if (!f.force.isZero(0.0)) out.forces.push_back(f);
   }
 }
 
@@ -410,6 +458,28 @@ void ArticulatedCharacter::DescribeInterface(sdk::Interface& out) {
                           v.shape = {};
                         },
                         true});
+  out.probes.push_back({"contact_forces",
+                        "The ground's force on each contact point (contacts × 3, world N) at the "
+                        "state, by the penalty and friction law the step applies.",
+                        [this](sdk::ConstStateView s, sdk::ProbeValue& v) {
+                          std::vector<sdk::ExternalForce<double>> f;
+                          GroundForces(s.q.data(), s.v.data(), s.aux, f);
+                          v.data.clear();
+                          for (const auto& e : f) v.data.insert(v.data.end(), e.force.data(), e.force.data() + 3);
+                          v.shape = {static_cast<int64_t>(f.size()), 3};
+                        },
+                        true});
+  out.probes.push_back({"contact_force_total",
+                        "The sum of 'contact_forces' (3, world N): m g up when standing still.",
+                        [this](sdk::ConstStateView s, sdk::ProbeValue& v) {
+                          std::vector<sdk::ExternalForce<double>> f;
+                          GroundForces(s.q.data(), s.v.data(), s.aux, f);
+                          Eigen::Vector3d total = Eigen::Vector3d::Zero();
+                          for (const auto& e : f) total += e.force;
+                          v.data.assign(total.data(), total.data() + 3);
+                          v.shape = {3};
+                        },
+                        true});
   out.probes.push_back({"contact_gains", "Stiffness (N/m) and damping (N·s/m) of each contact point in use (contacts × 2).",
                         [this](sdk::ConstStateView, sdk::ProbeValue& v) {
                           v.data.clear();
@@ -455,6 +525,9 @@ void ArticulatedCharacter::Draw(sdk::ConstStateView state, sdk::DrawList& out) c
 
 sdk::Ability* ArticulatedCharacter::FindAbility(std::string_view id) {
   if (id == sdk::CharacterAbility::kAbilityId) return static_cast<sdk::CharacterAbility*>(this);
+  if (id == sdk::ForceSourceAbility::kAbilityId) {
+    return static_cast<sdk::ForceSourceAbility*>(this);
+  }
   return nullptr;
 }
 

@@ -5,10 +5,12 @@
 #pragma once
 
 #include <memory>
+#include <mutex>
 #include <vector>
 
 #include "choreo/sdk/character.h"
 #include "choreo/sdk/character_interface.h"
+#include "choreo/sdk/force_source.h"
 #include "choreo/sdk/simulator.h"
 #include "dynamics.h"
 
@@ -36,12 +38,17 @@ struct ArticulatedSettings {
   static sdk::FieldList<ArticulatedSettings> Fields();
 };
 
-class ArticulatedCharacter final : public sdk::Simulator, public sdk::CharacterAbility {
+/// Also a force source (sdk::ForceSourceAbility): the ground's penalty and friction forces on its
+/// contact points, by the same law its steps apply, at any (q, v).
+class ArticulatedCharacter final : public sdk::Simulator,
+                                   public sdk::CharacterAbility,
+                                   public sdk::ForceSourceAbility {
  public:
   using Settings = ArticulatedSettings;
   ArticulatedCharacter(const ArticulatedSettings& settings, sdk::Host& host);
-  /// For tests: a model built in code, without a host (no ground unless AddPlane is called).
-  ArticulatedCharacter(sdk::CharacterModel model, const ContactSettings& contact);
+  /// For tests: a model built in code, without a host (no ground unless AddPlane is called);
+  /// with dt > 0 the contact and limit springs are fitted to a step of dt as in a scene.
+  ArticulatedCharacter(sdk::CharacterModel model, const ContactSettings& contact, double dt = 0.0);
 
   sdk::StateLayout Layout() const override;
   void InitState(sdk::StateView state) const override;
@@ -66,6 +73,20 @@ class ArticulatedCharacter final : public sdk::Simulator, public sdk::CharacterA
   // sdk::CharacterAbility
   const sdk::CharacterModel& Model() const override { return model_; }
 
+  // sdk::ForceSourceAbility: the ground pushing this character
+  const sdk::ObjectRef& ForceTarget() const override { return self_; }
+  /// The ground's forces at (query.q, query.v) with the friction anchors of query.own.aux (this
+  /// character's aux state; empty = no anchor set, so friction is the tangential damper alone).
+  /// Exact at any state: the penalty law is a function of (q, v, anchors). Thread-safe.
+  void ForcesAt(const sdk::ForceQuery& query, sdk::ForceReport& out) const override;
+
+  /// The ground's force on each contact point (world, N; zero when it does not touch) and the
+  /// world point it acts at (the lowest point of the sphere), at (q, v; nullptr = at rest) with
+  /// the friction anchors `aux` (the aux state; empty = none): what Accelerations applies.
+  /// `out` gets one entry per contact point. Thread-safe (a guarded workspace of its own).
+  void GroundForces(const double* q, const double* v, std::span<const double> aux,
+                    std::vector<sdk::ExternalForce<double>>& out) const;
+
   const Dynamics& dynamics() const { return dyn_; }
   /// Kinetic + gravitational energy (contact and limit springs excluded), J.
   double Energy(sdk::ConstStateView state, const glm::dvec3& gravity) const;
@@ -86,6 +107,10 @@ class ArticulatedCharacter final : public sdk::Simulator, public sdk::CharacterA
   void FitToStep(double dt);
   void JointForces(sdk::ConstStateView state, std::span<const double> commands, double* tau) const;
   void ContactForces(sdk::ConstStateView state, DynamicsWorkspace& ws) const;
+  // the ground's force on contact point c (world) and the point it acts at, after Kinematics
+  // with world poses in `ws`; false when the point does not touch a plane
+  bool ContactForce(size_t c, const double* anchor, const DynamicsWorkspace& ws,
+                    Eigen::Vector3d& out_force, Eigen::Vector3d& out_point) const;
 
   sdk::CharacterModel model_;
   Dynamics dyn_;
@@ -106,6 +131,11 @@ class ArticulatedCharacter final : public sdk::Simulator, public sdk::CharacterA
   std::vector<double> damping_;                // per velocity: joint damping, after FitToStep
   mutable DynamicsWorkspace ws_;  // scratch; a simulator is stepped by one thread at a time
   mutable std::vector<double> tau_;
+  // probes and force queries come from any thread: their scratch is guarded
+  sdk::ObjectRef self_;
+  mutable std::mutex query_mutex_;
+  mutable DynamicsWorkspace query_ws_;
+  mutable std::vector<double> query_v_;
 };
 
 }  // namespace choreo::articulated

@@ -380,6 +380,26 @@ sdk::Result<MujocoModel> BuildMujocoModel(const sdk::CharacterModel& model,
     const std::string& name = out.mjcf.body_names[b];
     if (!name.empty()) out.body_id[b] = mj_name2id(m, mjOBJ_BODY, name.c_str());
   }
+  // contact spheres: the writer emits a body's spheres in the order of its contact points, and
+  // MuJoCo keeps a body's geoms in document order; drawing shapes never collide (contype 0)
+  out.contact_geom.assign(model.contacts.size(), -1);
+  std::vector<int> next(static_cast<size_t>(m->nbody), 0);  // per MuJoCo body: spheres taken
+  for (size_t c = 0; c < model.contacts.size(); ++c) {
+    const int body = out.body_id[static_cast<size_t>(model.contacts[c].body)];
+    int seen = 0;
+    for (int g = 0; body >= 0 && g < m->ngeom; ++g) {
+      if (m->geom_bodyid[g] != body || m->geom_contype[g] == 0) continue;
+      if (seen++ == next[static_cast<size_t>(body)]) {
+        out.contact_geom[c] = g;
+        ++next[static_cast<size_t>(body)];
+        break;
+      }
+    }
+    if (out.contact_geom[c] < 0) {
+      return sdk::Status::Error(what + ": internal error: contact point " + std::to_string(c) +
+                                " has no MuJoCo sphere");
+    }
+  }
   return out;
 }
 

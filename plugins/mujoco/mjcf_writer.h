@@ -94,6 +94,7 @@ struct MujocoModel {
   std::vector<int> qpos_of_q;  ///< per character coordinate: its index in MuJoCo's qpos
   std::vector<int> dof_of_v;   ///< per character velocity: its index in MuJoCo's qvel
   std::vector<int> body_id;    ///< per character body: MuJoCo body id, -1 when folded
+  std::vector<int> contact_geom;  ///< per character contact point: its sphere's MuJoCo geom id
 };
 
 /// Compiles an MJCF text with MuJoCo from memory; the error carries MuJoCo's message.

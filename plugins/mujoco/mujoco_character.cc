@@ -67,7 +67,9 @@ MujocoCharacter::MujocoCharacter(sdk::CharacterModel model, CharacterSettings se
   if (!built.ok()) throw sdk::Error(built.status().message());
   mj_ = std::move(built.value());
   data_.reset(mj_makeData(mj_.model.get()));
-  if (!data_)
+  scratch_.reset(mj_makeData(mj_.model.get()));
+  self_.name = model_.name;
+  if (!data_ || !scratch_)
     throw sdk::Error("character '" + model_.name + "': MuJoCo could not allocate its data");
   dt_ = settings_.dt;
   unactuated_ = model_.UnactuatedVelocities();
@@ -137,7 +139,72 @@ CharacterSettings MujocoCharacter::FromSettings(const sdk::CharacterModel& model
 
 sdk::Ability* MujocoCharacter::FindAbility(std::string_view id) {
   if (id == sdk::CharacterAbility::kAbilityId) return static_cast<sdk::CharacterAbility*>(this);
+  if (id == sdk::ForceSourceAbility::kAbilityId) {
+    return static_cast<sdk::ForceSourceAbility*>(this);
+  }
   return nullptr;
+}
+
+void MujocoCharacter::GroundForces(const double* q, const double* v, std::span<const double> warm,
+                                   std::vector<sdk::ExternalForce<double>>& out) const {
+  const size_t nc = model_.contacts.size();
+  out.assign(nc, sdk::ExternalForce<double>{});
+  for (size_t c = 0; c < nc; ++c) out[c].body = model_.contacts[c].body;
+  if (nc == 0) return;
+  const mjModel* m = mj_.model.get();
+  std::lock_guard<std::mutex> lock(scratch_mutex_);
+  mjData* d = scratch_.get();
+  // the state in MuJoCo's order, no applied force, zero acceleration
+  for (size_t i = 0; i < mj_.qpos_of_q.size(); ++i) d->qpos[mj_.qpos_of_q[i]] = q[i];
+  for (size_t i = 0; i < mj_.dof_of_v.size(); ++i) {
+    d->qvel[mj_.dof_of_v[i]] = v ? v[i] : 0.0;
+  }
+  mju_zero(d->qfrc_applied, m->nv);
+  mju_zero(d->xfrc_applied, 6 * m->nbody);
+  mju_zero(d->qacc, m->nv);
+  if (warm.size() == static_cast<size_t>(m->nv)) {
+    std::copy(warm.begin(), warm.end(), d->qacc_warmstart);
+  } else {
+    mju_zero(d->qacc_warmstart, m->nv);
+  }
+  for (int i = 0; i < m->na; ++i) d->act[i] = 0.0;
+  mj_inverse(m, d);
+  // each contact of a sphere with the ground, rotated from the contact frame (rows: normal,
+  // tangents; the normal points from geom1 to geom2) to the world; the force is the one geom2
+  // receives, so a sphere that is geom1 gets its opposite
+  std::vector<bool> touching(nc, false);
+  for (int i = 0; i < d->ncon; ++i) {
+    const mjContact& con = d->contact[i];
+    for (size_t c = 0; c < nc; ++c) {
+      const int g = mj_.contact_geom[c];
+      if (con.geom1 != g && con.geom2 != g) continue;
+      mjtNum local[6];
+      mj_contactForce(m, d, i, local);
+      Eigen::Vector3d world = Eigen::Vector3d::Zero();
+      for (int k = 0; k < 3; ++k) {
+        world += local[k] * Eigen::Vector3d(con.frame[3 * k], con.frame[3 * k + 1],
+                                            con.frame[3 * k + 2]);
+      }
+      out[c].force += con.geom2 == g ? world : Eigen::Vector3d(-world);
+      out[c].point = Eigen::Vector3d(con.pos[0], con.pos[1], con.pos[2]);
+      touching[c] = true;
+      break;
+    }
+  }
+  for (size_t c = 0; c < nc; ++c) {
+    if (touching[c]) continue;
+    const int g = mj_.contact_geom[c];
+    out[c].point = Eigen::Vector3d(d->geom_xpos[3 * g], d->geom_xpos[3 * g + 1],
+                                   d->geom_xpos[3 * g + 2] - m->geom_size[3 * g]);
+  }
+}
+
+void MujocoCharacter::ForcesAt(const sdk::ForceQuery& query, sdk::ForceReport& out) const {
+  std::vector<sdk::ExternalForce<double>> forces;
+  GroundForces(query.q, query.v, query.own.aux, forces);
+  for (const sdk::ExternalForce<double>& f : forces) {
+    if (!f.force.isZero(0.0)) out.forces.push_back(f);
+  }
 }
 
 sdk::StateLayout MujocoCharacter::Layout() const { return {model_.nq, model_.nv, model_.nv}; }
@@ -154,6 +221,30 @@ std::vector<sdk::CommandSlot> MujocoCharacter::CommandSlots() const {
 
 void MujocoCharacter::DescribeInterface(sdk::Interface& out) {
   sdk::AddCharacterInterface(model_, out);
+  out.probes.push_back({"contact_forces",
+                        "The ground's force on each contact point (contacts × 3, world N) at the "
+                        "state, held still (MuJoCo's soft contact at zero acceleration).",
+                        [this](sdk::ConstStateView s, sdk::ProbeValue& v) {
+                          std::vector<sdk::ExternalForce<double>> f;
+                          GroundForces(s.q.data(), s.v.data(), s.aux, f);
+                          v.data.clear();
+                          for (const auto& e : f) {
+                            v.data.insert(v.data.end(), e.force.data(), e.force.data() + 3);
+                          }
+                          v.shape = {static_cast<int64_t>(f.size()), 3};
+                        },
+                        true});
+  out.probes.push_back({"contact_force_total",
+                        "The sum of 'contact_forces' (3, world N): m g up when standing still.",
+                        [this](sdk::ConstStateView s, sdk::ProbeValue& v) {
+                          std::vector<sdk::ExternalForce<double>> f;
+                          GroundForces(s.q.data(), s.v.data(), s.aux, f);
+                          Eigen::Vector3d total = Eigen::Vector3d::Zero();
+                          for (const auto& e : f) total += e.force;
+                          v.data.assign(total.data(), total.data() + 3);
+                          v.shape = {3};
+                        },
+                        true});
 }
 
 void MujocoCharacter::Draw(sdk::ConstStateView state, sdk::DrawList& out) const {

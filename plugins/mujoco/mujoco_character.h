@@ -5,6 +5,7 @@
 #include <mujoco/mujoco.h>
 
 #include <memory>
+#include <mutex>
 #include <span>
 #include <string>
 #include <string_view>
@@ -12,6 +13,7 @@
 
 #include "choreo/sdk/character.h"
 #include "choreo/sdk/character_interface.h"
+#include "choreo/sdk/force_source.h"
 #include "choreo/sdk/settings.h"
 #include "choreo/sdk/simulator.h"
 #include "mjcf_writer.h"
@@ -52,7 +54,17 @@ struct MujocoSettings {
 /// MuJoCo's dof order), the only mjData value besides qpos/qvel that carries over between steps,
 /// so snapshots and thread counts give bit-identical results. Each object owns its mjModel and
 /// mjData; Step touches nothing shared.
-class MujocoCharacter : public sdk::Simulator, public sdk::CharacterAbility {
+///
+/// Also a force source (sdk::ForceSourceAbility): the ground's contact forces. MuJoCo's contact
+/// force is the solution of its constraint problem, so it depends on the accelerations and hence
+/// on the commands, which neither a probe nor a query at a hypothetical state knows. Both report
+/// the soft-contact law at zero acceleration instead (mj_inverse with qacc = 0 on scratch data):
+/// the force the ground exerts while the character holds the state still. That is what mj_step
+/// applies to a character at rest and differs from it while the character accelerates against
+/// the ground (an impact, a push off).
+class MujocoCharacter : public sdk::Simulator,
+                        public sdk::CharacterAbility,
+                        public sdk::ForceSourceAbility {
  public:
   /// Builds and compiles the MuJoCo model of `model` (validated). Throws sdk::Error with MuJoCo's
   /// message when MuJoCo refuses it.
@@ -87,6 +99,21 @@ class MujocoCharacter : public sdk::Simulator, public sdk::CharacterAbility {
   /// The simulated model (sdk::CharacterAbility).
   const sdk::CharacterModel& Model() const override { return model_; }
   const MujocoModel& mujoco() const { return mj_; }
+
+  // sdk::ForceSourceAbility: the ground pushing this character
+  const sdk::ObjectRef& ForceTarget() const override { return self_; }
+  /// GroundForces at (query.q, query.v), warm-started from query.own.aux. Thread-safe.
+  void ForcesAt(const sdk::ForceQuery& query, sdk::ForceReport& out) const override;
+  /// The scene name ForceTarget() carries (the plugin's factory sets it; default the model's).
+  void set_scene_name(const std::string& name) { self_.name = name; }
+
+  /// The ground's force on each contact point (world, N; zero off the ground) and the point it
+  /// acts at (MuJoCo's contact point; the sphere's lowest point off the ground), at (q, v;
+  /// nullptr = at rest) at zero acceleration (see the class comment). `warm` (nv, MuJoCo's dof
+  /// order, the aux state) may be empty. `out` gets one entry per contact point. Thread-safe: a
+  /// scratch mjData of its own, guarded.
+  void GroundForces(const double* q, const double* v, std::span<const double> warm,
+                    std::vector<sdk::ExternalForce<double>>& out) const;
   /// The object's mjData (tests read MuJoCo's quantities after Step/Accelerations).
   mjData* data() const { return data_.get(); }
 
@@ -102,6 +129,10 @@ class MujocoCharacter : public sdk::Simulator, public sdk::CharacterAbility {
   CharacterSettings settings_;
   MujocoModel mj_;
   std::unique_ptr<mjData, DataDeleter> data_;
+  // probes and force queries come from any thread: their mjData is guarded
+  sdk::ObjectRef self_;
+  mutable std::mutex scratch_mutex_;
+  std::unique_ptr<mjData, DataDeleter> scratch_;
   std::vector<bool> unactuated_;
   std::vector<int> root_velocities_;  // the unactuated ones, in order: the 'root_force' slot
   std::vector<double> q0_, v0_;

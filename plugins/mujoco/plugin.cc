@@ -26,7 +26,9 @@ class Character final : public MujocoCharacter {
 
  private:
   Character(sdk::CharacterModel model, const MujocoSettings& s, sdk::Host& h)
-      : MujocoCharacter(model, FromSettings(model, s, h)) {}
+      : MujocoCharacter(model, FromSettings(model, s, h)) {
+    set_scene_name(h.Name());
+  }
 };
 
 }  // namespace choreo::mujoco
