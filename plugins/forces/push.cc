@@ -110,8 +110,14 @@ sdk::Status Push::Prepare(sdk::PrepareContext& scene) {
   target_index_ = index.value();
   // a load only told to estimators binds nothing: the character cannot tell it is there
   if (!settings_.applied) return sdk::Status::Ok();
+  // a kinematic character (choreo.motion.playback) has a model but nothing to push
   auto torque = scene.BindCommand(settings_.target, "torque");
-  if (!torque.ok()) return torque.status();
+  if (!torque.ok()) {
+    return sdk::Status::Error("parameter 'target' = '" + settings_.target.name +
+                              "' cannot be pushed: " + torque.status().message() +
+                              " (allowed: choreo.articulated.character or "
+                              "choreo.mujoco.character)");
+  }
   torque_ = torque.value();
   if (!root_velocities_.empty()) {
     auto root = scene.BindCommand(settings_.target, "root_force");
@@ -186,7 +192,7 @@ void Push::ForcesAt(const sdk::ForceQuery& query, sdk::ForceReport& out) const {
 }
 
 void Push::DescribeInterface(sdk::Interface& out) {
-  out.probes.push_back({"force",
+  out.probes.push_back({"world_force",
                         "The world force (N, 3) of the last step, at the state it began with; "
                         "reported even when 'applied' is false.",
                         [](sdk::ConstStateView s, sdk::ProbeValue& v) {
@@ -194,7 +200,7 @@ void Push::DescribeInterface(sdk::Interface& out) {
                           v.shape = {3};
                         },
                         true});
-  out.probes.push_back({"point",
+  out.probes.push_back({"world_point",
                         "The world point (m, 3) the force of the last step acted at.",
                         [](sdk::ConstStateView s, sdk::ProbeValue& v) {
                           v.data.assign(s.aux.begin() + 3, s.aux.begin() + 6);

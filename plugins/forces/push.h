@@ -55,7 +55,9 @@ class Push final : public sdk::Controller, public sdk::ForceSourceAbility {
   /// parameter and the value.
   Push(const PushSettings& settings, sdk::Host& host);
 
-  /// aux: the world force (3, N) and its world point of application (3, m) of the last Compute.
+  /// aux: the world force (3, N) and its world point of application (3, m) of the last Compute
+  /// (probes 'world_force' and 'world_point': 'force' and 'point' are parameter names, which
+  /// Python's object attributes would find first).
   sdk::StateLayout Layout() const override { return {0, 0, 6}; }
   void InitState(sdk::StateView state) const override;
   sdk::Status Prepare(sdk::PrepareContext& scene) override;

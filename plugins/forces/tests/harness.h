@@ -189,6 +189,19 @@ class OneCharacterWorld final : public sdk::PrepareContext, public sdk::WorldAcc
   const double dt;
 };
 
+/// A force query at (t, q, v) with the source's own state `own` (designated initialisers would
+/// leave fields out, which -Wmissing-field-initializers reports).
+inline sdk::ForceQuery QueryAt(double t, const double* q, const double* v = nullptr,
+                               bool current = false, sdk::ConstStateView own = {}) {
+  sdk::ForceQuery query;
+  query.time = t;
+  query.q = q;
+  query.v = v;
+  query.current = current;
+  query.own = own;
+  return query;
+}
+
 /// The probe `name` of `object` at `state`.
 inline sdk::ProbeValue ReadProbe(sdk::Object& object, const std::string& name,
                                  sdk::ConstStateView state) {

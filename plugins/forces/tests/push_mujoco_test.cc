@@ -20,6 +20,7 @@ using mujoco::CharacterSettings;
 using mujoco::MujocoCharacter;
 using testing::OneCharacterWorld;
 using testing::PushOn;
+using testing::QueryAt;
 using testing::ReadProbe;
 using testing::TestHost;
 
@@ -82,12 +83,12 @@ TEST(MujocoGroundForces, TheHumanStandingStillCarriesItsWeightAndForcesAtMatches
             (std::vector<int64_t>{static_cast<int64_t>(human.Model().contacts.size()), 3}));
   // the soles carry it, every one pushed up by the ground
   for (size_t c = 0; c < human.Model().contacts.size(); ++c) {
-    if (human.Model().contacts[c].radius == 0.0) EXPECT_GT(each.data[3 * c + 2], 0.0) << c;
+    if (human.Model().contacts[c].radius == 0.0) {
+      EXPECT_GT(each.data[3 * c + 2], 0.0) << "contact point " << c;
+    }
   }
   sdk::ForceReport report;
-  human.ForcesAt({.time = w.time(), .q = w.q.data(), .v = w.v.data(), .current = true,
-                  .own = state},
-                 report);
+  human.ForcesAt(QueryAt(w.time(), w.q.data(), w.v.data(), true, state), report);
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   for (const auto& f : report.forces) sum += f.force;
   EXPECT_EQ(sum, Eigen::Vector3d(total.data[0], total.data[1], total.data[2]));
@@ -95,7 +96,7 @@ TEST(MujocoGroundForces, TheHumanStandingStillCarriesItsWeightAndForcesAtMatches
   std::vector<double> lifted = w.q;
   lifted[2] += 0.1;
   report.Clear();
-  human.ForcesAt({.time = w.time(), .q = lifted.data()}, report);
+  human.ForcesAt(QueryAt(w.time(), lifted.data()), report);
   EXPECT_TRUE(report.forces.empty());
 }
 

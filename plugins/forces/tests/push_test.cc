@@ -27,6 +27,7 @@ using articulated::ArticulatedCharacter;
 using articulated::ContactSettings;
 using testing::OneCharacterWorld;
 using testing::PushOn;
+using testing::QueryAt;
 using testing::ReadProbe;
 using testing::TestHost;
 
@@ -77,7 +78,7 @@ TEST(Push, GivesExactly27NewtonMetresAtTheTipOfTheHorizontalRodInWorldAndBodyAxe
     EXPECT_NEAR(w.v[0], kDt * expected / 0.6, 1e-12);
     // ForcesAt reports the same force at the same point
     sdk::ForceReport report;
-    push.ForcesAt({.time = 0.0, .q = w.q.data()}, report);
+    push.ForcesAt(QueryAt(0.0, w.q.data()), report);
     ASSERT_EQ(report.forces.size(), 1u);
     EXPECT_EQ(report.forces[0].body, 0);
     EXPECT_NEAR(report.forces[0].point.x(), kRodLength * std::cos(w.q[0] - std::numbers::pi / 2),
@@ -136,7 +137,7 @@ TEST(Push, AProfileInterpolatesLinearlyBetweenItsKnotsAndIsZeroOutside) {
   ASSERT_TRUE(w.Add(push).ok());
   w.Run(1.2);
   w.ComputeCommands();
-  const sdk::ProbeValue f = ReadProbe(push, "force", {{}, {}, w.PushState(0)});
+  const sdk::ProbeValue f = ReadProbe(push, "world_force", {{}, {}, w.PushState(0)});
   ASSERT_EQ(f.data.size(), 3u);
   EXPECT_NEAR(f.data[0], 5.0, 1e-9);
 }
@@ -165,10 +166,11 @@ TEST(Push, NotAppliedLeavesTheMotionBitIdenticalWhileForcesAtStillReportsIt) {
   EXPECT_GT(std::abs(with_real.q[0] - none.q[0]), 0.1);  // the same push, applied, moves it
   // the estimator is still told: the force at the rod's state, and the probe
   sdk::ForceReport report;
-  ghost.ForcesAt({.time = 1.0, .q = with_ghost.q.data(), .current = true}, report);
+  ghost.ForcesAt(QueryAt(1.0, with_ghost.q.data(), nullptr, true), report);
   ASSERT_EQ(report.forces.size(), 1u);
   EXPECT_NEAR(report.forces[0].force.x(), kPush, 1e-12);
-  const sdk::ProbeValue f = ReadProbe(ghost, "force", {{}, {}, with_ghost.PushState(0)});
+  const sdk::ProbeValue f = ReadProbe(ghost, "world_force", {{}, {}, with_ghost.PushState(0)});
+  ASSERT_EQ(f.data.size(), 3u);
   EXPECT_NEAR(f.data[0], kPush, 1e-12);
   sdk::DrawList drawn;
   ghost.Draw({{}, {}, with_ghost.PushState(0)}, drawn);
@@ -237,9 +239,7 @@ TEST(ArticulatedGroundForces, TheHumanStandingStillCarriesItsWeightAndForcesAtMa
   sdk::ForceSourceAbility* source = human.As<sdk::ForceSourceAbility>();
   ASSERT_NE(source, nullptr);
   sdk::ForceReport report;
-  source->ForcesAt({.time = w.time(), .q = w.q.data(), .v = w.v.data(), .current = true,
-                    .own = state},
-                   report);
+  source->ForcesAt(QueryAt(w.time(), w.q.data(), w.v.data(), true, state), report);
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   for (const auto& f : report.forces) sum += f.force;
   EXPECT_EQ(sum, Eigen::Vector3d(total.data[0], total.data[1], total.data[2]));

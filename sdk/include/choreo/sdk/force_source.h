@@ -18,7 +18,10 @@ struct ForceQuery {
   const double* q = nullptr;   ///< the character's coordinates (nq), any configuration
   const double* v = nullptr;   ///< its velocities (nv); nullptr = at rest
   bool current = false;        ///< q and v are the character's state now (sampling)
-  ConstStateView own;          ///< the source's own state now (empty when it declares none)
+  /// The source's own state now (empty when it declares none). A character reporting its
+  /// ground contact is its own source: pass its state (the articulated engine reads the friction
+  /// anchors from own.aux, MuJoCo its warm start).
+  ConstStateView own;
 };
 
 /// What a force source reports. Sources append; the caller clears.
@@ -35,7 +38,8 @@ struct ForceReport {
 
 /// The ability of an object that exerts forces on a character
 /// (Object::As<ForceSourceAbility>()). ForcesAt must not change the object and must be safe to
-/// call from any thread while the world steps (it reads its parameters and `query.own` only).
+/// call from any thread while the world steps: it reads its parameters and `query.own`, and
+/// guards any scratch it keeps. docs/techniques/forces.md lists what each shipped source reports.
 class CHOREO_SDK_API ForceSourceAbility : public Ability {
  public:
   static constexpr const char* kAbilityId = "choreo.ability.force_source";
