@@ -145,7 +145,7 @@ sdk::Ability* MujocoCharacter::FindAbility(std::string_view id) {
   return nullptr;
 }
 
-void MujocoCharacter::GroundForces(const double* q, const double* v, std::span<const double> warm,
+void MujocoCharacter::GroundForces(const double* q, const double* v,
                                    std::vector<sdk::ExternalForce<double>>& out) const {
   const size_t nc = model_.contacts.size();
   out.assign(nc, sdk::ExternalForce<double>{});
@@ -162,11 +162,6 @@ void MujocoCharacter::GroundForces(const double* q, const double* v, std::span<c
   mju_zero(d->qfrc_applied, m->nv);
   mju_zero(d->xfrc_applied, 6 * m->nbody);
   mju_zero(d->qacc, m->nv);
-  if (warm.size() == static_cast<size_t>(m->nv)) {
-    std::copy(warm.begin(), warm.end(), d->qacc_warmstart);
-  } else {
-    mju_zero(d->qacc_warmstart, m->nv);
-  }
   for (int i = 0; i < m->na; ++i) d->act[i] = 0.0;
   mj_inverse(m, d);
   // each contact of a sphere with the ground, rotated from the contact frame (rows: normal,
@@ -201,7 +196,7 @@ void MujocoCharacter::GroundForces(const double* q, const double* v, std::span<c
 
 void MujocoCharacter::ForcesAt(const sdk::ForceQuery& query, sdk::ForceReport& out) const {
   std::vector<sdk::ExternalForce<double>> forces;
-  GroundForces(query.q, query.v, query.own.aux, forces);
+  GroundForces(query.q, query.v, forces);
   for (const sdk::ExternalForce<double>& f : forces) {
     if (!f.force.isZero(0.0)) out.forces.push_back(f);
   }
@@ -226,7 +221,7 @@ void MujocoCharacter::DescribeInterface(sdk::Interface& out) {
                         "state, held still (MuJoCo's soft contact at zero acceleration).",
                         [this](sdk::ConstStateView s, sdk::ProbeValue& v) {
                           std::vector<sdk::ExternalForce<double>> f;
-                          GroundForces(s.q.data(), s.v.data(), s.aux, f);
+                          GroundForces(s.q.data(), s.v.data(), f);
                           v.data.clear();
                           for (const auto& e : f) {
                             v.data.insert(v.data.end(), e.force.data(), e.force.data() + 3);
@@ -238,7 +233,7 @@ void MujocoCharacter::DescribeInterface(sdk::Interface& out) {
                         "The sum of 'contact_forces' (3, world N): m g up when standing still.",
                         [this](sdk::ConstStateView s, sdk::ProbeValue& v) {
                           std::vector<sdk::ExternalForce<double>> f;
-                          GroundForces(s.q.data(), s.v.data(), s.aux, f);
+                          GroundForces(s.q.data(), s.v.data(), f);
                           Eigen::Vector3d total = Eigen::Vector3d::Zero();
                           for (const auto& e : f) total += e.force;
                           v.data.assign(total.data(), total.data() + 3);

@@ -102,17 +102,17 @@ class MujocoCharacter : public sdk::Simulator,
 
   // sdk::ForceSourceAbility: the ground pushing this character
   const sdk::ObjectRef& ForceTarget() const override { return self_; }
-  /// GroundForces at (query.q, query.v), warm-started from query.own.aux. Thread-safe.
+  /// GroundForces at (query.q, query.v); query.own is not needed. Thread-safe.
   void ForcesAt(const sdk::ForceQuery& query, sdk::ForceReport& out) const override;
   /// The scene name ForceTarget() carries (the plugin's factory sets it; default the model's).
   void set_scene_name(const std::string& name) { self_.name = name; }
 
   /// The ground's force on each contact point (world, N; zero off the ground) and the point it
   /// acts at (MuJoCo's contact point; the sphere's lowest point off the ground), at (q, v;
-  /// nullptr = at rest) at zero acceleration (see the class comment). `warm` (nv, MuJoCo's dof
-  /// order, the aux state) may be empty. `out` gets one entry per contact point. Thread-safe: a
-  /// scratch mjData of its own, guarded.
-  void GroundForces(const double* q, const double* v, std::span<const double> warm,
+  /// nullptr = at rest) at zero acceleration (see the class comment; no iterative solve, so no
+  /// warm start). `out` gets one entry per contact point. Thread-safe: a scratch mjData of its
+  /// own, guarded.
+  void GroundForces(const double* q, const double* v,
                     std::vector<sdk::ExternalForce<double>>& out) const;
   /// The object's mjData (tests read MuJoCo's quantities after Step/Accelerations).
   mjData* data() const { return data_.get(); }

@@ -1,5 +1,6 @@
 """Articulated characters through the scene API: energy and momentum conservation, the articulated
-engine against MuJoCo, a dropped body coming to rest, and bad input (issue: articulated characters).
+engine against MuJoCo, a dropped body coming to rest (and the ground's force on it), a push
+(choreo.forces.push), and bad input (issue: articulated characters).
 ABA against CRBA + RNEA and the kinematic derivatives are C++ tests (plugins/articulated/tests,
 tests/unit/sdk)."""
 
@@ -172,6 +173,9 @@ class ContactTest(unittest.TestCase):
         k = proxy.contact_gains()[:, 0]
         down = heights < 0.0
         self.assertAlmostEqual(float(-(heights[down] * k[down]).sum()), 5.0 * 9.81, delta=0.05)
+        # and the ground's forces the probes report carry the same weight, straight up
+        np.testing.assert_allclose(proxy.contact_force_total(), [0.0, 0.0, 5.0 * 9.81], atol=0.05)
+        self.assertEqual(proxy.contact_forces().shape, (8, 3))
 
 
     def test_ragdoll_human_comes_to_rest(self):
@@ -189,6 +193,40 @@ class ContactTest(unittest.TestCase):
         self.assertLess(np.abs(p.qdot()).max(), 1e-3)
         self.assertLess(-p.contact_heights().min(), self.RAGDOLL_PENETRATION_BOUND)
         self.assertLess(p.center_of_mass()[2], 0.15)  # lying down
+
+
+class PushTest(unittest.TestCase):
+    """choreo.forces.push in a scene (the C++ tests in plugins/forces/tests cover the rest)."""
+
+    def rod_world(self, **push):
+        world = choreo.World(dt=1e-3)
+        world.use_integrator("choreo.integrators.semi_implicit_euler")
+        rod = world.add("choreo.articulated.character", name="rod", model="rig_hinge",
+                        q0=[math.pi / 2])
+        if push:
+            world.add("choreo.forces.push", name="push", target=rod, body="rod",
+                      point=(0, 0, -0.6), **push)
+        return world, rod
+
+    def test_the_45_newton_calibration_push_on_the_horizontal_rod(self):
+        # digest 002 CT-12: 45 N perpendicular at the tip is 27 N·m against gravity's
+        # −14.715 N·m, so one step from rest gives φ̇ = dt (27 − 14.715) / I_pivot
+        world, rod = self.rod_world(force=(45, 0, 0), frame="body")
+        world.step(1)
+        self.assertAlmostEqual(float(world.get(rod).qdot()[0]), 1e-3 * (27.0 - 14.715) / 0.6,
+                               delta=1e-12)
+        push = world.get("push")
+        np.testing.assert_allclose(push.world_force(), [0.0, 0.0, 45.0], atol=1e-12)
+        np.testing.assert_allclose(push.world_point(), [0.6, 0.0, 1.0], atol=1e-12)
+
+    def test_a_push_only_told_to_estimators_moves_nothing(self):
+        told, rod = self.rod_world(force=(45, 0, 0), frame="body", applied=False)
+        alone, rod_alone = self.rod_world()
+        told.step(500)
+        alone.step(500)
+        np.testing.assert_array_equal(told.get(rod).q(), alone.get(rod_alone).q())
+        self.assertAlmostEqual(float(np.linalg.norm(told.get("push").world_force())), 45.0,
+                               delta=1e-9)
 
 
 class BvhExportTest(TempDirMixin, unittest.TestCase):

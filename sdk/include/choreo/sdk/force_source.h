@@ -20,7 +20,7 @@ struct ForceQuery {
   bool current = false;        ///< q and v are the character's state now (sampling)
   /// The source's own state now (empty when it declares none). A character reporting its
   /// ground contact is its own source: pass its state (the articulated engine reads the friction
-  /// anchors from own.aux, MuJoCo its warm start).
+  /// anchors from own.aux).
   ConstStateView own;
 };
 
