@@ -79,8 +79,8 @@ ArticulatedCharacter::ArticulatedCharacter(const ArticulatedSettings& settings, 
   FitToStep(host.TimeStep());
 }
 
-ArticulatedCharacter::ArticulatedCharacter(sdk::CharacterModel model, const ContactSettings& contact,
-                                           double dt)
+ArticulatedCharacter::ArticulatedCharacter(sdk::CharacterModel model,
+                                           const ContactSettings& contact, double dt)
     : model_(std::move(model)), dyn_(model_), contact_(contact) {
   const Eigen::VectorXd n = model_.NeutralQ();
   q0_.assign(n.data(), n.data() + n.size());
@@ -465,7 +465,9 @@ void ArticulatedCharacter::DescribeInterface(sdk::Interface& out) {
                           std::vector<sdk::ExternalForce<double>> f;
                           GroundForces(s.q.data(), s.v.data(), s.aux, f);
                           v.data.clear();
-                          for (const auto& e : f) v.data.insert(v.data.end(), e.force.data(), e.force.data() + 3);
+                          for (const auto& e : f) {
+                            v.data.insert(v.data.end(), e.force.data(), e.force.data() + 3);
+                          }
                           v.shape = {static_cast<int64_t>(f.size()), 3};
                         },
                         true});

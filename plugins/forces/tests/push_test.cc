@@ -234,7 +234,8 @@ TEST(ArticulatedGroundForces, TheHumanStandingStillCarriesItsWeightAndForcesAtMa
   // it stands: the pelvis is where it started
   EXPECT_NEAR(w.q[2], neutral[2], 0.02);
   const sdk::ProbeValue each = ReadProbe(human, "contact_forces", state);
-  ASSERT_EQ(each.shape, (std::vector<int64_t>{static_cast<int64_t>(human.Model().contacts.size()), 3}));
+  ASSERT_EQ(each.shape,
+            (std::vector<int64_t>{static_cast<int64_t>(human.Model().contacts.size()), 3}));
   // ForcesAt at the current state: the same forces, the touching points only
   sdk::ForceSourceAbility* source = human.As<sdk::ForceSourceAbility>();
   ASSERT_NE(source, nullptr);
