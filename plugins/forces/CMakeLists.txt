@@ -14,4 +14,8 @@ choreo_add_plugin(forces
   TESTS   ${forces_test_sources})
 if(TARGET choreo_forces_tests AND CHOREO_WITH_MUJOCO)
   target_link_libraries(choreo_forces_tests PRIVATE ${forces_test_deps})
+elseif(CHOREO_BUILD_TESTS AND NOT CHOREO_WITH_MUJOCO)
+  # listed as Skipped, so a build without MuJoCo shows what it did not check
+  choreo_skipped_gtests(forces. ${CMAKE_CURRENT_SOURCE_DIR}/tests/push_mujoco_test.cc ""
+    "the MuJoCo half of the forces tests is not built: CHOREO_WITH_MUJOCO is OFF")
 endif()
