@@ -33,7 +33,7 @@ for i, k in enumerate(TENSIONS):
     # the rod hangs along -z in its own frame: the tip is at -0.6 z, and the frame's -x axis
     # points down while the rod is horizontal, so the push stays perpendicular as it deflects
     world.add("choreo.forces.push", name=f"push_{k:g}", target=body, body="rod",
-              point=(0, 0, -TIP), force=(-FORCE, 0, 0), frame="body", profile="step",
+              point=(0, 0, -TIP), force=(-FORCE, 0, 0), frame="body", profile="pulse",
               start=PUSH_START, duration=HOLD)
     rods.append((k, world.get(body)))
 world.camera(eye=(0.3, -3.6, 1.5), target=(0.3, 0.0, 0.9), fov=0.8)

@@ -217,7 +217,7 @@ def deflection(k, force=45.0, hold=2.0):
     world, body, _ = rig_p(math.pi / 2, angle=[math.pi / 2], tension=[k], compensation="gravity")
     # in the rod's frame the tip is at -0.6 z; its -x axis points down when the rod is horizontal
     world.add("choreo.forces.push", name="push", target="arm", body="rod", point=(0, 0, -0.6),
-              force=(-force, 0, 0), frame="body", profile="step", start=START, duration=hold)
+              force=(-force, 0, 0), frame="body", profile="pulse", start=START, duration=hold)
     peak = 0.0
     every = 10
     for _ in range(int(round((START + hold) / DT / every))):

@@ -73,5 +73,22 @@ class ArmTension(TempDirMixin, unittest.TestCase):
         self.assertLess(out[400.0][2], 0.01)
 
 
+class Brace(TempDirMixin, unittest.TestCase):
+    def test_deflection_falls_as_one_over_tension(self):
+        # CT-12: peak 5.54° at K = 280, 2.76° at 560, 0.921° at 1680 (±1 %); peak·K constant
+        # within 1 % for K ≥ 280, near 27 N·m (45 N × 0.6 m)
+        out = rows(run_scene(self, "brace.py"),
+                   rf"K = +{NUMBER} N\*m/rad: peak deflection +{NUMBER} deg, at the end of the "
+                   rf"push +{NUMBER} deg, peak x K = +{NUMBER} N\*m; after release +{NUMBER} deg")
+        self.assertEqual(sorted(out), [280.0, 560.0, 1680.0], out)
+        for k, expected in ((280.0, 5.54), (560.0, 2.76), (1680.0, 0.921)):
+            self.assertAlmostEqual(out[k][0], expected, delta=0.01 * expected)
+        products = [out[k][2] for k in (280.0, 560.0, 1680.0)]
+        self.assertLess(max(products) / min(products) - 1.0, 0.01)
+        self.assertAlmostEqual(products[0], 27.0, delta=0.01 * 27.0)
+        for k in out:  # released after 2 s, each rod is back at 90° a second later
+            self.assertLess(abs(out[k][3]), 0.01)
+
+
 if __name__ == "__main__":
     unittest.main()
