@@ -156,6 +156,49 @@ class AntagonisticConformanceTest(unittest.TestCase):
         w.step(50000)
         self.assertAlmostEqual(b.q()[0] / D, 97.60, delta=0.05)
 
+    def pushed(self, k, force, frame, seconds, push=None, **actuator):
+        """Rig P held at 90° (compensated) with a step force at its 0.6 m tip from t = 0; the
+        deflection from 90° (degrees) every 1 ms."""
+        w = choreo.World(dt=1e-4, ground=False)
+        w.use_integrator(RK4)
+        b = w.add("choreo.articulated.character", name="arm", model="rig_hinge", q0=[90 * D],
+                  ground_contact=False)
+        w.add("choreo.forces.push", name="push", target=b, body="rod", point=(0, 0, -0.6),
+              force=force, frame=frame, profile="step", start=0.0, **(push or {}))
+        w.add("choreo.antagonistic.actuator", name="act", target=b, angle=[90 * D], tension=[k],
+              low_set_point=[-3.5], high_set_point=[3.5], **actuator)
+        _, q, _ = run_trace(w, w.get(b), seconds, every=10)
+        return q[:, 0] / D - 90.0
+
+    def test_ct06_sag_scales_as_one_over_k_under_an_unmodelled_load(self):
+        # a 1 kg point mass at the tip (9.81 N down, 5.886 N·m at the horizontal) that the
+        # compensation does not know; the mirror: a load only told to the estimate (applied =
+        # False, compensation = all) that the body does not carry; paper damping; RK4 1e-4
+        sags, rises = {}, {}
+        for k, want in ((140.0, 2.402), (280.0, 1.2035), (560.0, 0.602), (1120.0, 0.301)):
+            sags[k] = -self.pushed(k, (0, 0, -9.81), "world", 6.0)[-1]
+            self.assertAlmostEqual(sags[k], want, delta=0.01 * want, msg=f"K={k}")
+            rises[k] = self.pushed(k, (0, 0, -9.81), "world", 6.0, push={"applied": False},
+                                   compensation="all", loads="push")[-1]
+        for k in (560.0, 1120.0):
+            self.assertAlmostEqual(sags[k / 2] / sags[k], 2.00, delta=0.01)
+        self.assertAlmostEqual(rises[280.0], 1.205, delta=0.01 * 1.205)
+        for k in sags:
+            self.assertAlmostEqual(rises[k], sags[k], delta=0.01 * sags[k])
+
+    def test_ct12_bracing_the_45_newton_calibration(self):
+        # 45 N perpendicular to the rod at the tip (27 N·m), a step held 2 s; paper damping
+        peaks = {}
+        for k, want in ((280.0, 5.54), (560.0, 2.76), (1680.0, 0.921), (2800.0, None)):
+            peaks[k] = float(np.max(np.abs(self.pushed(k, (45, 0, 0), "body", 2.0))))
+            if want is not None:
+                self.assertAlmostEqual(peaks[k], want, delta=0.01 * want, msg=f"K={k}")
+        products = [peaks[k] * k * D for k in sorted(peaks)]
+        self.assertLess(max(products) / min(products) - 1.0, 0.01)
+        ordered = [peaks[k] for k in sorted(peaks)]
+        self.assertTrue(all(a > b for a, b in zip(ordered, ordered[1:])))
+        self.assertGreaterEqual(peaks[280.0] / peaks[2800.0], 8.0)
+
     def test_ct07_low_gain_instability(self):
         # rig P compensated, φ* = 150°, K* = −m g r cos φ* = 12.744; ±0.01 rad, 10 s; paper damping
         kstar = -MGR * math.cos(150 * D)
