@@ -255,12 +255,11 @@ def swing(k2, seconds=3.0):
     world.use_integrator("choreo.integrators.rk4")
     body = world.add("choreo.articulated.character", name="rig", model="rig_torso_arm",
                      ground_contact=False)
-    act = world.add("choreo.antagonistic.actuator", name="act", target=body, angle=[0.0, 0.0],
-                    tension=[3000.0, k2], compensation="none", **SET_POINTS,
-                    animation=[dict(time=START, duration=0.5, joints="torso",
-                                    pose=[math.radians(60)])])
+    # compensation none: gravity has no component along the vertical axes, so E = 0 exactly
+    world.add("choreo.antagonistic.actuator", name="act", target=body, angle=[0.0, 0.0],
+              tension=[3000.0, k2], compensation="none", **SET_POINTS,
+              animation=[dict(time=START, duration=0.5, joints="torso", pose=[math.radians(60)])])
     b = world.get(body)
-    del act
     every = 20
     t, arm = [], []
     for _ in range(int(round(seconds / DT / every))):
