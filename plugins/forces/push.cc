@@ -67,17 +67,16 @@ Push::Push(const PushSettings& settings, sdk::Host& host) : settings_(settings) 
                            [&](const sdk::Body& b) { return b.name == settings_.body; });
     if (it == bodies.end()) {
       throw sdk::Error("parameter 'body' = '" + settings_.body + "' is not a body of character '" +
-                       target.name + "' (model '" + model_->name + "'); its bodies: " +
-                       BodyNames(*model_));
+                       target.name + "' (model '" + model_->name +
+                       "'); its bodies: " + BodyNames(*model_));
     }
     body_ = static_cast<int>(it - bodies.begin());
   }
   if (settings_.profile == PushProfile::kProfile) {
     const std::vector<double>& t = settings_.times;
     if (t.size() < 2) {
-      throw sdk::Error("parameter 'times' = " + sdk::FormatValue(sdk::Value{t}) +
-                       " has " + std::to_string(t.size()) +
-                       " knots; profile = 'profile' needs at least 2");
+      throw sdk::Error("parameter 'times' = " + sdk::FormatValue(sdk::Value{t}) + " has " +
+                       std::to_string(t.size()) + " knots; profile = 'profile' needs at least 2");
     }
     for (size_t i = 1; i < t.size(); ++i) {
       if (!(t[i] > t[i - 1])) {
@@ -220,8 +219,8 @@ void Push::Draw(sdk::ConstStateView state, sdk::DrawList& out) const {
   if (f == glm::dvec3(0.0)) return;
   // the arrow pushes into the point: a shaft 1 cm per newton behind it and a ball at its tip;
   // red when it pushes, blue when it is only told to estimators
-  const sdk::Color colour = settings_.applied ? sdk::Color(0.9, 0.15, 0.1, 1.0)
-                                              : sdk::Color(0.2, 0.4, 0.9, 1.0);
+  const sdk::Color colour =
+      settings_.applied ? sdk::Color(0.9, 0.15, 0.1, 1.0) : sdk::Color(0.2, 0.4, 0.9, 1.0);
   out.Cylinder(p - 0.01 * f, p, 0.008, colour);
   out.Sphere(p, 0.02, colour);
 }

@@ -31,17 +31,17 @@ enum class PushProfile : int {
 /// The parameters of choreo.forces.push (Fields() names, bounds and docs; defaults are the
 /// initialisers).
 struct PushSettings {
-  sdk::ObjectRef target;              ///< the character simulator pushed (required)
-  std::string body;                   ///< body name; "" = the model's first body (its root)
-  glm::dvec3 point{0.0};              ///< m, body frame: where the force acts (default its origin)
-  glm::dvec3 force{0.0};              ///< N, in `frame` axes (step and pulse)
+  sdk::ObjectRef target;  ///< the character simulator pushed (required)
+  std::string body;       ///< body name; "" = the model's first body (its root)
+  glm::dvec3 point{0.0};  ///< m, body frame: where the force acts (default its origin)
+  glm::dvec3 force{0.0};  ///< N, in `frame` axes (step and pulse)
   PushFrame frame = PushFrame::kWorld;
   PushProfile profile = PushProfile::kStep;
-  double start = 0.0;                 ///< s, world time the step or pulse begins; profile offset
-  double duration = 0.1;              ///< s, pulse length
-  std::vector<double> times;          ///< s, profile knots, strictly increasing (after `start`)
-  std::vector<glm::dvec3> forces;     ///< N, one per knot, in `frame` axes
-  bool applied = true;                ///< false: reported to estimators only, never pushes
+  double start = 0.0;              ///< s, world time the step or pulse begins; profile offset
+  double duration = 0.1;           ///< s, pulse length
+  std::vector<double> times;       ///< s, profile knots, strictly increasing (after `start`)
+  std::vector<glm::dvec3> forces;  ///< N, one per knot, in `frame` axes
+  bool applied = true;             ///< false: reported to estimators only, never pushes
 
   /// The field table of the `push` factory.
   static sdk::FieldList<PushSettings> Fields();

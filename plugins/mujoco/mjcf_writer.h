@@ -91,9 +91,9 @@ using ModelPtr = std::unique_ptr<mjModel, ModelDeleter>;
 struct MujocoModel {
   ModelPtr model;
   Mjcf mjcf;
-  std::vector<int> qpos_of_q;  ///< per character coordinate: its index in MuJoCo's qpos
-  std::vector<int> dof_of_v;   ///< per character velocity: its index in MuJoCo's qvel
-  std::vector<int> body_id;    ///< per character body: MuJoCo body id, -1 when folded
+  std::vector<int> qpos_of_q;     ///< per character coordinate: its index in MuJoCo's qpos
+  std::vector<int> dof_of_v;      ///< per character velocity: its index in MuJoCo's qvel
+  std::vector<int> body_id;       ///< per character body: MuJoCo body id, -1 when folded
   std::vector<int> contact_geom;  ///< per character contact point: its sphere's MuJoCo geom id
 };
 
