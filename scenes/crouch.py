@@ -119,6 +119,10 @@ for _side in ("l", "r"):
               (f"ankle_{_side}_x", [80.0])]
 # k_d = DAMPING · K: at the bound above, k_d dt = I/2 (the most an explicit step damps)
 DAMPING = 0.0125  # s
+# the gains are re-solved from the sampled ground reactions 100 times a second and held between
+# (G8): the same crouch to the millimetre as every step, at about 1.5 times the speed
+# (tests/bench/crouch_bench.py)
+SAMPLE_RATE = 100.0  # Hz
 KEYS = 8  # keyframes on the way down and on the way up
 
 
@@ -149,7 +153,7 @@ def animation():
     return poses
 
 
-def build(world, compensation="all"):
+def build(world, compensation="all", sample_rate=SAMPLE_RATE):
     """Adds the human in the standing pose, its balance and its actuator; returns the standing
     and the deepest pose. compensation = "gravity" leaves the ground reactions out of the
     actuator's estimate (the control case: the crouch then falls)."""
@@ -161,7 +165,7 @@ def build(world, compensation="all"):
               joints=" ".join(j for j, _ in DRIVE), tension=[k for _, ks in DRIVE for k in ks],
               compensation=compensation, loads="balance" if compensation == "all" else "",
               update="sample", damping_mode="ratio",
-              damping=DAMPING, animation=animation())
+              damping=DAMPING, sample_rate=sample_rate, animation=animation())
     return stand, deep
 
 
