@@ -189,13 +189,13 @@ ActuatorController::ActuatorController(const ActuatorSettings& settings, sdk::Ho
   }
   const size_t n = dofs_->size();
   // set points (G2)
-  std::vector<Dof>& dofs = const_cast<std::vector<Dof>&>(dofs_->dofs());
+  const std::vector<Dof>& dofs = dofs_->dofs();
   const std::vector<double> lows = PerDof(settings.low_set_point, "low_set_point", NAN);
   const std::vector<double> highs = PerDof(settings.high_set_point, "high_set_point", NAN);
   for (size_t d = 0; d < n; ++d) {
-    Dof& dof = dofs[d];
-    if (!std::isnan(lows[d])) dof.set_points.low = lows[d];
-    if (!std::isnan(highs[d])) dof.set_points.high = highs[d];
+    const Dof& dof = dofs[d];
+    dofs_->SetSetPoints(d, {std::isnan(lows[d]) ? dof.set_points.low : lows[d],
+                            std::isnan(highs[d]) ? dof.set_points.high : highs[d]});
     if (!(dof.set_points.low < dof.lower) || !(dof.set_points.high > dof.upper)) {
       throw sdk::Error(who_ + ": DOF '" + dof.name + "': set points (" + Num(dof.set_points.low) +
                        ", " + Num(dof.set_points.high) +
@@ -440,14 +440,15 @@ double ActuatorController::DamperOf(double tension, size_t d) const {
 }
 
 void ActuatorController::EstimateLoads(const sdk::StepContext& ctx, const double* q,
-                                       const double* v, bool current, double* out) {
+                                       const double* v, bool current, Compensation what,
+                                       double* out) {
   const size_t n = dofs_->size();
-  if (settings_.compensation == Compensation::kNone) {
+  if (what == Compensation::kNone) {
     std::fill(out, out + n, 0.0);
     return;
   }
   report_.Clear();
-  if (settings_.compensation == Compensation::kAll) {
+  if (what == Compensation::kAll) {
     for (const Load& load : loads_) {
       sdk::ForceQuery query;
       query.time = ctx.time;
@@ -469,10 +470,10 @@ void ActuatorController::EstimateLoads(const sdk::StepContext& ctx, const double
 }
 
 void ActuatorController::LoadsAtAngles(const sdk::StepContext& ctx, const double* theta,
-                                       double* out) {
+                                       double* out, Compensation what) {
   std::copy(q_.begin(), q_.end(), q_eval_.begin());
   dofs_->SetAngles(theta, q_eval_.data());
-  EstimateLoads(ctx, q_eval_.data(), nullptr, false, out);
+  EstimateLoads(ctx, q_eval_.data(), nullptr, false, what, out);
 }
 
 bool ActuatorController::CheckStability(const sdk::StepContext& ctx, const double* theta,
@@ -480,23 +481,22 @@ bool ActuatorController::CheckStability(const sdk::StepContext& ctx, const doubl
   // ∂E/∂θ by central differences of the known loads (gravity and the listed sources, whatever
   // the compensation: the springs meet them either way), then diag(K) − sym(∂E/∂θ) ≻ 0 (§3)
   const size_t n = dofs_->size();
-  const Compensation saved = settings_.compensation;
-  if (saved == Compensation::kNone) settings_.compensation = Compensation::kGravity;
+  const Compensation known = settings_.compensation == Compensation::kNone ? Compensation::kGravity
+                                                                           : settings_.compensation;
   const double h = 1e-6;
   std::vector<double>& t = theta_eval_;
   std::copy(theta, theta + n, t.begin());
   for (size_t j = 0; j < n; ++j) {
     t[j] = theta[j] + h;
-    LoadsAtAngles(ctx, t.data(), e_plus_.data());
+    LoadsAtAngles(ctx, t.data(), e_plus_.data(), known);
     t[j] = theta[j] - h;
-    LoadsAtAngles(ctx, t.data(), e_minus_.data());
+    LoadsAtAngles(ctx, t.data(), e_minus_.data(), known);
     t[j] = theta[j];
     for (size_t i = 0; i < n; ++i) {
       jacobian_(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) =
           (e_plus_[i] - e_minus_[i]) / (2.0 * h);
     }
   }
-  settings_.compensation = saved;
   auto stiffness = [&](const double* k) {
     Eigen::MatrixXd m = -0.5 * (jacobian_ + jacobian_.transpose());
     for (size_t i = 0; i < n; ++i)
@@ -601,7 +601,7 @@ void ActuatorController::StartPose(const sdk::StepContext& ctx, size_t index, do
     aux[kPerDof * d + kTension1] = k_[d];
   }
   if (p.path == GainPath::kStraight && !p.angle.empty()) {
-    LoadsAtAngles(ctx, theta_end_.data(), e_.data());
+    LoadsAtAngles(ctx, theta_end_.data(), e_.data(), settings_.compensation);
     for (size_t j = 0; j < p.dofs.size(); ++j) {
       const size_t d = static_cast<size_t>(p.dofs[j]);
       double* a = aux + kPerDof * d;
@@ -641,9 +641,9 @@ void ActuatorController::UpdateGains(const sdk::StepContext& ctx, double* aux) {
   if (need_loads && settings_.compensation != Compensation::kNone) {
     if (settings_.update == UpdateMethod::kSample) {
       const sdk::ConstStateView body = ctx.world->StateOf(target_index_);
-      EstimateLoads(ctx, body.q.data(), body.v.data(), true, e_.data());
+      EstimateLoads(ctx, body.q.data(), body.v.data(), true, settings_.compensation, e_.data());
     } else {
-      LoadsAtAngles(ctx, theta_eval_.data(), e_.data());
+      LoadsAtAngles(ctx, theta_eval_.data(), e_.data(), settings_.compensation);
     }
   } else {
     std::fill(e_.begin(), e_.end(), 0.0);

@@ -136,11 +136,12 @@ class ActuatorController final : public sdk::Controller {
   std::vector<double> PerDof(const std::vector<double>& values, const char* name,
                              double fallback) const;
   void CheckAngle(size_t dof, double angle, const std::string& where) const;
-  /// E on the DOFs (θ space) at configuration q (and v when sampling), time t.
+  /// E on the DOFs (θ space) at configuration q (and v when sampling), time t, counting `what`.
   void EstimateLoads(const sdk::StepContext& ctx, const double* q, const double* v, bool current,
-                     double* out);
+                     Compensation what, double* out);
   /// E at the configuration where the DOFs sit at θ and the rest of the character at q_now.
-  void LoadsAtAngles(const sdk::StepContext& ctx, const double* theta, double* out);
+  void LoadsAtAngles(const sdk::StepContext& ctx, const double* theta, double* out,
+                     Compensation what);
   void StartPose(const sdk::StepContext& ctx, size_t pose, double* aux);
   void UpdateGains(const sdk::StepContext& ctx, double* aux);
   double DamperOf(double tension, size_t dof) const;

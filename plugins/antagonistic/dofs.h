@@ -39,6 +39,8 @@ class DofMap {
   DofMap(const sdk::CharacterModel& model, std::string_view joints, const std::string& who);
 
   const std::vector<Dof>& dofs() const { return dofs_; }
+  /// Sets DOF d's spring set points (the defaults are G2's, half a radian past the limits).
+  void SetSetPoints(size_t d, const SetPoints& set_points) { dofs_[d].set_points = set_points; }
   size_t size() const { return dofs_.size(); }
   /// The index of the DOF named `name` in this map, or −1.
   int Find(std::string_view name) const;

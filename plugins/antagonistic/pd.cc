@@ -60,12 +60,12 @@ PdController::PdController(const PdSettings& settings, sdk::Host& host)
   model_ = &character->Model();
   dofs_ = std::make_unique<DofMap>(*model_, settings.joints, who_);
   const size_t n = dofs_->size();
-  std::vector<Dof>& dofs = const_cast<std::vector<Dof>&>(dofs_->dofs());
+  const std::vector<Dof>& dofs = dofs_->dofs();
   const std::vector<double> lows = Spread(settings.low_set_point, n, who_, "low_set_point", NAN);
   const std::vector<double> highs = Spread(settings.high_set_point, n, who_, "high_set_point", NAN);
   for (size_t d = 0; d < n; ++d) {
-    if (!std::isnan(lows[d])) dofs[d].set_points.low = lows[d];
-    if (!std::isnan(highs[d])) dofs[d].set_points.high = highs[d];
+    dofs_->SetSetPoints(d, {std::isnan(lows[d]) ? dofs[d].set_points.low : lows[d],
+                            std::isnan(highs[d]) ? dofs[d].set_points.high : highs[d]});
   }
   stiffness_ = Spread(settings.stiffness, n, who_, "stiffness", 100.0);
   if (!settings.angle.empty()) angle_ = Spread(settings.angle, n, who_, "angle", 0.0);
