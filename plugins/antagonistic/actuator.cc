@@ -459,12 +459,11 @@ void ActuatorController::EstimateLoads(const sdk::StepContext& ctx, const double
       load.source->ForcesAt(query, report_);
     }
   }
-  // one recursive Newton-Euler pass: τ = g(q) − Σ Jᵀf, the forces that hold q still; E = −τ
-  sdk::InverseDynamics<double>(*model_, q, nullptr, nullptr, gravity_, report_.forces, ws_,
-                               tau_.data());
+  // gravity and the loads at rest, O(n) (sdk::StaticLoads: −g(q) + Σ Jᵀf, the RNEA at rest)
+  sdk::StaticLoads(*model_, q, gravity_, report_.forces, ws_.kin, load_.data());
   const size_t nv = static_cast<size_t>(model_->nv);
-  for (size_t i = 0; i < nv; ++i) {
-    load_[i] = -tau_[i] + (report_.generalized.size() == nv ? report_.generalized[i] : 0.0);
+  if (report_.generalized.size() == nv) {
+    for (size_t i = 0; i < nv; ++i) load_[i] += report_.generalized[i];
   }
   dofs_->LoadsOnDofs(q, load_.data(), out);
 }

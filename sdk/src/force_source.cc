@@ -1,20 +1,59 @@
 // Forces at a hypothetical state (force_source.h).
 #include "choreo/sdk/force_source.h"
 
+#include <vector>
+
+#include "choreo/sdk/assert.h"
+#include "choreo/sdk/kinematics.h"
+
 namespace choreo::sdk {
 
 ForceSourceAbility::~ForceSourceAbility() = default;
+
+void StaticLoads(const CharacterModel& model, const double* q, const Eigen::Vector3d& gravity,
+                 std::span<const ExternalForce<double>> forces, Kinematics<double>& kin,
+                 double* out) {
+  ForwardKinematics<double>(model, q, kin);
+  // per body: the wrench [moment about the world origin; force] on it and its subtree
+  thread_local std::vector<Eigen::Vector3d> moment, force;
+  const size_t nb = model.bodies.size();
+  moment.assign(nb, Eigen::Vector3d::Zero());
+  force.assign(nb, Eigen::Vector3d::Zero());
+  for (size_t b = 0; b < nb; ++b) {
+    const Body& body = model.bodies[b];
+    const Eigen::Vector3d c = kin.body[b].p + kin.body[b].R * body.com;
+    const Eigen::Vector3d w = body.mass * gravity;
+    moment[b] = c.cross(w);
+    force[b] = w;
+  }
+  for (const ExternalForce<double>& f : forces) {
+    CHOREO_ASSERT(f.body >= 0 && static_cast<size_t>(f.body) < nb,
+                  "StaticLoads: an external force names a body the character lacks");
+    moment[static_cast<size_t>(f.body)] += f.point.cross(f.force) + f.torque;
+    force[static_cast<size_t>(f.body)] += f.force;
+  }
+  for (size_t b = nb; b-- > 0;) {
+    const int parent = model.bodies[b].parent;
+    if (parent < 0) continue;
+    moment[static_cast<size_t>(parent)] += moment[b];
+    force[static_cast<size_t>(parent)] += force[b];
+  }
+  for (int i = 0; i < model.nv; ++i) {
+    const size_t k = static_cast<size_t>(i), b = static_cast<size_t>(kin.velocity_body[k]);
+    const Eigen::Vector3d& a = kin.axis[k];
+    // S_i = [a; p × a] for a turn about a through the body origin p, [0; a] for a slide
+    out[i] = kin.rotational[k] ? a.dot(moment[b] - kin.body[b].p.cross(force[b])) : a.dot(force[b]);
+  }
+}
 
 void AddGeneralizedForce(const CharacterModel& model, const double* q,
                          std::span<const ExternalForce<double>> forces,
                          DynamicsWorkspace<double>& ws, double* out) {
   if (forces.empty()) return;
-  // inverse dynamics at rest without gravity is −Σ Jᵀf: the joint forces that cancel the loads
   thread_local std::vector<double> tau;
   tau.resize(static_cast<size_t>(model.nv));
-  InverseDynamics<double>(model, q, nullptr, nullptr, Eigen::Vector3d::Zero(), forces, ws,
-                          tau.data());
-  for (int i = 0; i < model.nv; ++i) out[i] -= tau[static_cast<size_t>(i)];
+  StaticLoads(model, q, Eigen::Vector3d::Zero(), forces, ws.kin, tau.data());
+  for (int i = 0; i < model.nv; ++i) out[i] += tau[static_cast<size_t>(i)];
 }
 
 }  // namespace choreo::sdk

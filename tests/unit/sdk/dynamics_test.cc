@@ -3,6 +3,7 @@
 // by finite differences through Integrate, the momenta of kinematics.h, a hinge's inertia about
 // its axis; and ceres::Jet derivatives of inverse dynamics against finite differences.
 #include "choreo/sdk/dynamics.h"
+#include "choreo/sdk/force_source.h"
 
 #include <gtest/gtest.h>
 
@@ -199,6 +200,38 @@ TEST_P(DynamicsTest, GeneralizedGravityIsTheGradientOfThePotentialEnergy) {
           (2 * h);
       EXPECT_NEAR(g[static_cast<size_t>(i)], fd, 1e-7 * std::max(1.0, std::abs(fd)))
           << "seed " << seed << " velocity " << i;
+    }
+  }
+}
+
+TEST_P(DynamicsTest, StaticLoadsAreInverseDynamicsAtRestWithTheSignTurned) {
+  // the O(n) static path against the RNEA at rest: −(g(q) − Σ Jᵀf), gravity and forces on every
+  // joint type, and AddGeneralizedForce against the RNEA without gravity
+  const CharacterModel m = Model(GetParam(), 7);
+  DynamicsWorkspace<double> ws;
+  Kinematics<double> kin;
+  const size_t nv = static_cast<size_t>(m.nv);
+  for (uint32_t seed = 1; seed <= 3; ++seed) {
+    const State s = Random(m, seed + 80);
+    std::vector<ExternalForce<double>> forces;
+    const std::vector<double> r = RandomVector(9 * static_cast<int>(m.bodies.size()), seed);
+    for (size_t b = 0; b < m.bodies.size(); b += 2) {
+      ExternalForce<double> f;
+      f.body = static_cast<int>(b);
+      f.point = Eigen::Vector3d(r[9 * b], r[9 * b + 1], r[9 * b + 2]);
+      f.force = 20.0 * Eigen::Vector3d(r[9 * b + 3], r[9 * b + 4], r[9 * b + 5]);
+      f.torque = 5.0 * Eigen::Vector3d(r[9 * b + 6], r[9 * b + 7], r[9 * b + 8]);
+      forces.push_back(f);
+    }
+    std::vector<double> fast(nv), rnea(nv), jf(nv, 0.0), rnea_f(nv);
+    StaticLoads(m, s.q.data(), kGravity, forces, kin, fast.data());
+    InverseDynamics<double>(m, s.q.data(), nullptr, nullptr, kGravity, forces, ws, rnea.data());
+    AddGeneralizedForce(m, s.q.data(), forces, ws, jf.data());
+    InverseDynamics<double>(m, s.q.data(), nullptr, nullptr, Eigen::Vector3d::Zero(), forces, ws,
+                            rnea_f.data());
+    for (size_t i = 0; i < nv; ++i) {
+      EXPECT_NEAR(fast[i], -rnea[i], 1e-10 * std::max(1.0, std::abs(rnea[i]))) << "velocity " << i;
+      EXPECT_NEAR(jf[i], -rnea_f[i], 1e-10 * std::max(1.0, std::abs(rnea_f[i])));
     }
   }
 }

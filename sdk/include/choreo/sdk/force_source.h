@@ -54,8 +54,17 @@ class CHOREO_SDK_API ForceSourceAbility : public Ability {
   virtual bool Applied() const { return true; }
 };
 
+/// The generalised force (nv) that gravity and `forces` exert on `model` held at rest at q: what
+/// the joints must balance, −g(q) + Σ Jᵢᵀ fᵢ (the negative of InverseDynamics at rest). O(n):
+/// forward kinematics into `kin`, each body's gravity and external wrench summed up the tree, each
+/// velocity's world axis against its subtree's wrench. Writes nv values to `out`.
+CHOREO_SDK_API void StaticLoads(const CharacterModel& model, const double* q,
+                                const Eigen::Vector3d& gravity,
+                                std::span<const ExternalForce<double>> forces,
+                                Kinematics<double>& kin, double* out);
+
 /// The generalised force (nv) of `forces` on `model` at q: τ = Σ Jᵢᵀ fᵢ (what the forces do to
-/// each velocity), added to `out`. One recursive Newton-Euler pass with no motion and no gravity.
+/// each velocity), added to `out`. StaticLoads without gravity; `ws.kin` is the scratch.
 CHOREO_SDK_API void AddGeneralizedForce(const CharacterModel& model, const double* q,
                                         std::span<const ExternalForce<double>> forces,
                                         DynamicsWorkspace<double>& ws, double* out);
