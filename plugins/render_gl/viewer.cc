@@ -6,8 +6,10 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <map>
 #include <optional>
+#include <set>
 #include <string>
 #include <utility>
 #include <variant>
@@ -17,6 +19,7 @@
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
 #include <imgui.h>
+#include <imgui_stdlib.h>
 #include <backends/imgui_impl_glfw.h>
 #include <backends/imgui_impl_opengl3.h>
 
@@ -51,11 +54,12 @@ std::string GlfwWhy() {
 constexpr double kClickSlop = 3.0;  // px a press may move and still count as a click
 constexpr double kHugeBound = 1e300;
 
-std::vector<std::string> SplitChoices(const char* choices) {
+// the non-empty pieces of `text` between separators
+std::vector<std::string> SplitList(const char* text, char separator) {
   std::vector<std::string> out;
   std::string current;
-  for (const char* p = choices ? choices : "";; ++p) {
-    if (*p == '|' || *p == '\0') {
+  for (const char* p = text ? text : "";; ++p) {
+    if (*p == separator || *p == '\0') {
       if (!current.empty()) out.push_back(current);
       current.clear();
       if (*p == '\0') break;
@@ -66,6 +70,8 @@ std::vector<std::string> SplitChoices(const char* choices) {
   return out;
 }
 
+std::vector<std::string> SplitChoices(const char* choices) { return SplitList(choices, '|'); }
+
 // a label with its unit, unless the unit is empty or dimensionless
 std::string LabelOf(const sdk::ParamSpec& spec) {
   std::string label = spec.name;
@@ -75,8 +81,9 @@ std::string LabelOf(const sdk::ParamSpec& spec) {
   return label;
 }
 
-// the hover text of a parameter: its doc, its bounds and whether it may change while running
-std::string TooltipOf(const sdk::ParamSpec& spec) {
+// the hover text of a parameter: its doc, its bounds and whether it may change while running (a
+// field of a record takes the LIVE flag of its list, not its own)
+std::string TooltipOf(const sdk::ParamSpec& spec, bool field_of_live_list = false) {
   std::string tip = spec.doc ? spec.doc : "";
   const bool numeric = spec.type == CHOREO_PARAM_REAL || spec.type == CHOREO_PARAM_INT ||
                        spec.type == CHOREO_PARAM_VEC2 || spec.type == CHOREO_PARAM_VEC3 ||
@@ -87,8 +94,12 @@ std::string TooltipOf(const sdk::ParamSpec& spec) {
     tip += range;
   }
   if (spec.unit && *spec.unit) tip += std::string("\nunit: ") + spec.unit;
-  tip += (spec.flags & CHOREO_PARAM_LIVE) ? "\nLIVE: may change while running"
-                                          : "\nfixed once the scene is built";
+  if (field_of_live_list) {
+    tip += "\nLIVE: a change sets the whole list again";
+  } else {
+    tip += (spec.flags & CHOREO_PARAM_LIVE) ? "\nLIVE: may change while running"
+                                            : "\nfixed once the scene is built";
+  }
   return tip;
 }
 
@@ -115,6 +126,199 @@ ImU32 ToImColor(const sdk::Color& c) {
 }
 
 const ImVec4 kErrorColor(1.0f, 0.45f, 0.4f, 1.0f);
+
+// ---- parameter widgets ----
+
+constexpr size_t kInlineListElements = 8;  // longer REAL_LISTs fold into a list of fields
+
+// a new record: a copy of the last one, or an empty one that the kernel fills with the defaults
+void AddRecord(sdk::RecordList& list) {
+  list.push_back(list.empty() ? sdk::Record{} : list.back());
+}
+
+// the label of a record's tree node: its index and its first two scalar fields ("[1] time=2
+// duration=0.5"), so folded records can still be told apart
+std::string RecordLabel(const sdk::ParamSpec& spec, const sdk::Record& record, size_t index) {
+  std::string label = "[" + std::to_string(index) + "]";
+  int shown = 0;
+  for (uint32_t c = 0; c < spec.child_count && shown < 2; ++c) {
+    const sdk::ParamSpec& field = spec.children[c];
+    const bool scalar = field.type == CHOREO_PARAM_REAL || field.type == CHOREO_PARAM_INT ||
+                        field.type == CHOREO_PARAM_BOOL || field.type == CHOREO_PARAM_ENUM;
+    auto it = record.fields.find(field.name);
+    if (!scalar || it == record.fields.end()) continue;
+    label += std::string(" ") + field.name + "=" + sdk::FormatValue(it->second);
+    ++shown;
+  }
+  return label;
+}
+
+// Widgets for parameter values, one per type, shared by the top-level rows and the fields of
+// records. Edit() draws the widget of `value` (text where its type has none), changes `value` in
+// place and returns true when the user changed it this frame; the caller sends the whole value to
+// the kernel, which validates it, so the widgets only keep drags inside the spec's bounds.
+class ValueWidgets {
+ public:
+  // opens the record-list trees drawn until the next call (once: the user may fold them again)
+  void set_expand(bool expand) { expand_ = expand; }
+
+  bool Edit(const std::string& label, const sdk::ParamSpec& spec, sdk::Value& value) {
+    const Bounds b = DragBounds(spec);
+    bool changed = false;
+    if (spec.type == CHOREO_PARAM_REAL && std::holds_alternative<double>(value)) {
+      double& x = std::get<double>(value);
+      changed = ImGui::DragScalar(label.c_str(), ImGuiDataType_Double, &x, DragSpeed(x), &b.lo,
+                                  &b.hi, "%.6g");
+    } else if (spec.type == CHOREO_PARAM_INT && std::holds_alternative<int64_t>(value)) {
+      int64_t& x = std::get<int64_t>(value);
+      const int64_t lo = static_cast<int64_t>(std::max(b.lo, -9.2e18));
+      const int64_t hi = static_cast<int64_t>(std::min(b.hi, 9.2e18));
+      changed = ImGui::DragScalar(label.c_str(), ImGuiDataType_S64, &x, 0.2f, &lo, &hi, "%lld");
+    } else if (spec.type == CHOREO_PARAM_BOOL && std::holds_alternative<bool>(value)) {
+      changed = ImGui::Checkbox(label.c_str(), &std::get<bool>(value));
+    } else if (spec.type == CHOREO_PARAM_STRING && std::holds_alternative<std::string>(value)) {
+      changed = EditString(label, std::get<std::string>(value));
+    } else if (spec.type == CHOREO_PARAM_ENUM && std::holds_alternative<std::string>(value)) {
+      std::string& current = std::get<std::string>(value);
+      if (ImGui::BeginCombo(label.c_str(), current.c_str())) {
+        for (const std::string& choice : SplitChoices(spec.choices)) {
+          if (ImGui::Selectable(choice.c_str(), choice == current) && choice != current) {
+            current = choice;
+            changed = true;
+          }
+        }
+        ImGui::EndCombo();
+      }
+    } else if (spec.type == CHOREO_PARAM_VEC2 && std::holds_alternative<glm::dvec2>(value)) {
+      glm::dvec2& x = std::get<glm::dvec2>(value);
+      changed = ImGui::DragScalarN(label.c_str(), ImGuiDataType_Double, &x.x, 2,
+                                   DragSpeed(glm::length(x)), &b.lo, &b.hi, "%.4g");
+    } else if (spec.type == CHOREO_PARAM_VEC3 && std::holds_alternative<glm::dvec3>(value)) {
+      glm::dvec3& x = std::get<glm::dvec3>(value);
+      changed = ImGui::DragScalarN(label.c_str(), ImGuiDataType_Double, &x.x, 3,
+                                   DragSpeed(glm::length(x)), &b.lo, &b.hi, "%.4g");
+    } else if (spec.type == CHOREO_PARAM_REAL_LIST &&
+               std::holds_alternative<std::vector<double>>(value)) {
+      return EditRealList(label, spec, std::get<std::vector<double>>(value));
+    } else if (spec.type == CHOREO_PARAM_RECORD_LIST &&
+               std::holds_alternative<sdk::RecordList>(value)) {
+      return EditRecordList(label, spec, std::get<sdk::RecordList>(value));
+    } else {
+      ImGui::TextDisabled("%s = %s", label.c_str(), sdk::FormatValue(value).c_str());
+    }
+    Hint(spec);
+    return changed;
+  }
+
+ private:
+  void Hint(const sdk::ParamSpec& spec) const {
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", TooltipOf(spec, record_depth_ > 0).c_str());
+  }
+
+  // typing edits a copy kept across frames; the value changes once, on Enter or when the field
+  // loses focus, so the kernel is not asked to take every prefix of a word
+  bool EditString(const std::string& label, std::string& value) {
+    const ImGuiID id = ImGui::GetID(label.c_str());
+    auto [it, inserted] = text_.try_emplace(id, value);
+    std::string& typed = it->second;
+    ImGui::InputText(label.c_str(), &typed);
+    if (ImGui::IsItemDeactivatedAfterEdit() && typed != value) {
+      value = typed;
+      return true;
+    }
+    // not being typed in: follow the value (a refusal, a seek or a record removed above)
+    if (!ImGui::IsItemActive()) typed = value;
+    return false;
+  }
+
+  bool EditRealList(const std::string& label, const sdk::ParamSpec& spec,
+                    std::vector<double>& list) {
+    const Bounds b = DragBounds(spec);
+    double magnitude = 0.0;
+    for (double x : list) magnitude = std::max(magnitude, std::fabs(x));
+    if (list.empty()) {
+      ImGui::TextDisabled("%s = []", label.c_str());
+      Hint(spec);
+      return false;
+    }
+    if (list.size() <= kInlineListElements) {
+      const bool changed = ImGui::DragScalarN(label.c_str(), ImGuiDataType_Double, list.data(),
+                                              static_cast<int>(list.size()), DragSpeed(magnitude),
+                                              &b.lo, &b.hi, "%.4g");
+      Hint(spec);
+      return changed;
+    }
+    const std::string head = label + "  (" + std::to_string(list.size()) + " values)";
+    const bool open = ImGui::TreeNode(label.c_str(), "%s", head.c_str());
+    Hint(spec);
+    if (!open) return false;
+    bool changed = false;
+    for (size_t i = 0; i < list.size(); ++i) {
+      const std::string element = "[" + std::to_string(i) + "]";
+      changed |= ImGui::DragScalar(element.c_str(), ImGuiDataType_Double, &list[i],
+                                   DragSpeed(magnitude), &b.lo, &b.hi, "%.6g");
+    }
+    ImGui::TreePop();
+    return changed;
+  }
+
+  // a tree node per record, its fields drawn by Edit(); "remove" and "add record" change the
+  // list's length
+  bool EditRecordList(const std::string& label, const sdk::ParamSpec& spec, sdk::RecordList& list) {
+    const std::string head =
+        label + "  (" + std::to_string(list.size()) + (list.size() == 1 ? " record)" : " records)");
+    if (expand_) ImGui::SetNextItemOpen(true, ImGuiCond_Once);
+    const bool open = ImGui::TreeNode(label.c_str(), "%s", head.c_str());
+    Hint(spec);
+    if (!open) return false;
+    bool changed = false;
+    std::optional<size_t> removed;
+    ++record_depth_;
+    for (size_t i = 0; i < list.size(); ++i) {
+      ImGui::PushID(static_cast<int>(i));
+      if (expand_) ImGui::SetNextItemOpen(true, ImGuiCond_Once);
+      if (ImGui::TreeNode("record", "%s", RecordLabel(spec, list[i], i).c_str())) {
+        for (uint32_t c = 0; c < spec.child_count; ++c) {
+          const sdk::ParamSpec& field = spec.children[c];
+          auto it = list[i].fields.find(field.name);
+          if (it == list[i].fields.end()) continue;  // validated records hold every field
+          ImGui::PushID(field.name);
+          changed |= Edit(LabelOf(field), field, it->second);
+          ImGui::PopID();
+        }
+        if (ImGui::SmallButton("remove")) removed = i;
+        ImGui::TreePop();
+      }
+      ImGui::PopID();
+    }
+    --record_depth_;
+    if (removed) {
+      list.erase(list.begin() + static_cast<std::ptrdiff_t>(*removed));
+      changed = true;
+    }
+    if (ImGui::SmallButton("add record")) {
+      AddRecord(list);
+      changed = true;
+    }
+    if (ImGui::IsItemHovered()) {
+      ImGui::SetTooltip(list.empty() ? "a record with the defaults" : "a copy of the last record");
+    }
+    ImGui::TreePop();
+    return changed;
+  }
+
+  bool expand_ = false;
+  int record_depth_ = 0;
+  std::map<ImGuiID, std::string> text_;  // what is typed in each STRING field, by widget id
+};
+
+// one edit of CHOREO_VIEWER_EDITS: OBJECT.PARAM[INDEX].FIELD followed by '=' NUMBER, '+' or '-'
+struct ScriptedEdit {
+  std::string object, param, field;
+  std::optional<size_t> index;
+  char op = '=';
+  double number = 0.0;
+};
 
 // ---- the window ----
 
@@ -146,6 +350,11 @@ class ViewerWindow {
         std::fprintf(stderr, "choreo view: cannot append to CHOREO_VIEWER_LOG '%s'\n", path);
       }
     }
+    // trees to open and edits to make, for tests and pictures, separated by ';'
+    for (const std::string& key : SplitList(std::getenv("CHOREO_VIEWER_EXPAND"), ';')) {
+      expand_.insert(key);
+    }
+    edits_ = SplitList(std::getenv("CHOREO_VIEWER_EDITS"), ';');
     glfwGetCursorPos(window_, &last_x_, &last_y_);
     glfwSetWindowUserPointer(window_, this);
     InstallCallbacks();
@@ -176,6 +385,10 @@ class ViewerWindow {
   void ObjectsPanel();
   void ObjectSection(const sdk::ViewedObject& o);
   void ParamRow(const sdk::ViewedObject& o, const sdk::ParamSpec& spec);
+  sdk::Status CommitParam(const std::string& object, const sdk::ParamSpec& spec,
+                          const sdk::Value& value);
+  sdk::Status ApplyScriptedEdit(const std::string& text, const ScriptedEdit& edit);
+  void ApplyNextScriptedEdit();
   void Labels(const sdk::DrawList& draw, const sdk::Camera& camera);
   void Screenshot(int width, int height);
   std::optional<glm::dvec3> CenterOfMass(const std::string& object);
@@ -205,6 +418,12 @@ class ViewerWindow {
   double frame_ms_ = 0.0;
   std::FILE* log_ = nullptr;
   sdk::DrawList draw_;
+  ValueWidgets widgets_;
+  // for tests and pictures: "object.param" trees opened at the start (CHOREO_VIEWER_EXPAND), and
+  // edits applied one per frame through the widgets' code (CHOREO_VIEWER_EDITS)
+  std::set<std::string> expand_;
+  std::vector<std::string> edits_;
+  size_t next_edit_ = 0;
 };
 
 void ViewerWindow::InstallCallbacks() {
@@ -405,7 +624,10 @@ void ViewerWindow::ObjectsPanel() {
                            ImGuiCond_FirstUseEver);
   ImGui::SetNextWindowBgAlpha(0.85f);
   ImGui::Begin("Objects");
+  // widgets end a fixed distance from the right edge, so labels stay readable inside records
+  ImGui::PushItemWidth(-9.0f * ImGui::GetFontSize());
   for (const sdk::ViewedObject& o : objects_) ObjectSection(o);
+  ImGui::PopItemWidth();
   ImGui::End();
 }
 
@@ -413,6 +635,10 @@ void ViewerWindow::ObjectSection(const sdk::ViewedObject& o) {
   ImGui::PushID(o.name.c_str());
   const std::string header = o.name + "  (" + o.kind + ")";
   const ImGuiTreeNodeFlags flags = o.kind == "simulator" ? ImGuiTreeNodeFlags_DefaultOpen : 0;
+  if (auto it = expand_.lower_bound(o.name + ".");
+      it != expand_.end() && it->rfind(o.name + ".", 0) == 0) {
+    ImGui::SetNextItemOpen(true, ImGuiCond_Once);
+  }
   if (ImGui::CollapsingHeader(header.c_str(), flags)) {
     ImGui::TextDisabled("%s", o.type_id.c_str());
     const bool has_com =
@@ -453,69 +679,163 @@ void ViewerWindow::ParamRow(const sdk::ViewedObject& o, const sdk::ParamSpec& sp
     ImGui::PopID();
     return;
   }
-  sdk::Value value = got.value();
-  const bool live = (spec.flags & CHOREO_PARAM_LIVE) != 0;
-  const Bounds b = DragBounds(spec);
-  bool changed = false;
-  bool shown = false;
-  // LIVE parameters of the editable types get a widget; everything else is shown as text
-  if (live) {
-    shown = true;
-    if (spec.type == CHOREO_PARAM_REAL && std::holds_alternative<double>(value)) {
-      double x = std::get<double>(value);
-      changed = ImGui::DragScalar(label.c_str(), ImGuiDataType_Double, &x, DragSpeed(x), &b.lo,
-                                  &b.hi, "%.6g");
-      value = x;
-    } else if (spec.type == CHOREO_PARAM_INT && std::holds_alternative<int64_t>(value)) {
-      int64_t x = std::get<int64_t>(value);
-      const int64_t lo = static_cast<int64_t>(std::max(b.lo, -9.2e18));
-      const int64_t hi = static_cast<int64_t>(std::min(b.hi, 9.2e18));
-      changed = ImGui::DragScalar(label.c_str(), ImGuiDataType_S64, &x, 0.2f, &lo, &hi, "%lld");
-      value = x;
-    } else if (spec.type == CHOREO_PARAM_BOOL && std::holds_alternative<bool>(value)) {
-      bool x = std::get<bool>(value);
-      changed = ImGui::Checkbox(label.c_str(), &x);
-      value = x;
-    } else if (spec.type == CHOREO_PARAM_VEC3 && std::holds_alternative<glm::dvec3>(value)) {
-      glm::dvec3 x = std::get<glm::dvec3>(value);
-      changed = ImGui::DragScalarN(label.c_str(), ImGuiDataType_Double, &x.x, 3,
-                                   DragSpeed(glm::length(x)), &b.lo, &b.hi, "%.4g");
-      value = x;
-    } else if (spec.type == CHOREO_PARAM_ENUM && std::holds_alternative<std::string>(value)) {
-      const std::string current = std::get<std::string>(value);
-      if (ImGui::BeginCombo(label.c_str(), current.c_str())) {
-        for (const std::string& choice : SplitChoices(spec.choices)) {
-          if (ImGui::Selectable(choice.c_str(), choice == current) && choice != current) {
-            value = choice;
-            changed = true;
-          }
-        }
-        ImGui::EndCombo();
-      }
-    } else {
-      shown = false;
-    }
-  }
-  if (!shown) {
-    ImGui::TextDisabled("%s = %s", label.c_str(), sdk::FormatValue(value).c_str());
-  }
-  if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", TooltipOf(spec).c_str());
-  // the kernel validates the value; a refusal stays under the widget until a value is taken
+  // LIVE parameters get a widget of their type; the others are shown as text
   const std::string key = o.name + "." + spec.name;
-  if (changed) {
-    sdk::Status ok = session_.SetParam(o.name, spec.name, value);
-    if (ok.ok()) {
-      refusals_.erase(key);
-    } else {
-      refusals_[key] = ok.message();
-    }
+  sdk::Value value = got.value();
+  if (spec.flags & CHOREO_PARAM_LIVE) {
+    const bool expand = expand_.count(key) > 0;
+    // an opened tree is also scrolled to, while the panel's first layouts settle
+    if (expand && frames_drawn_ < 3) ImGui::SetScrollHereY(0.0f);
+    widgets_.set_expand(expand);
+    // a refusal is kept in refusals_ and shown below
+    if (widgets_.Edit(label, spec, value)) (void)CommitParam(o.name, spec, value);
+  } else {
+    ImGui::TextDisabled("%s = %s", label.c_str(), sdk::FormatValue(value).c_str());
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", TooltipOf(spec).c_str());
   }
+  // a refusal stays under the widget until a value is taken
   if (auto it = refusals_.find(key); it != refusals_.end()) {
     ImGui::PushStyleColor(ImGuiCol_Text, kErrorColor);
     ImGui::TextWrapped("%s", it->second.c_str());
     ImGui::PopStyleColor();
   }
   ImGui::PopID();
+}
+
+sdk::Status ViewerWindow::CommitParam(const std::string& object, const sdk::ParamSpec& spec,
+                                      const sdk::Value& value) {
+  // the kernel validates the value, a whole record list at once
+  const std::string key = object + "." + spec.name;
+  sdk::Status ok = session_.SetParam(object, spec.name, value);
+  if (ok.ok()) {
+    refusals_.erase(key);
+  } else {
+    refusals_[key] = ok.message();
+  }
+  return ok;
+}
+
+// ---- scripted edits (CHOREO_VIEWER_EDITS, for tests) ----
+
+// `x` into a REAL or INT value; false for other types
+bool SetNumber(const sdk::ParamSpec& spec, double x, sdk::Value& out) {
+  if (spec.type == CHOREO_PARAM_REAL) {
+    out = x;
+  } else if (spec.type == CHOREO_PARAM_INT && x == std::floor(x) && std::fabs(x) < 9.2e18) {
+    out = static_cast<int64_t>(x);
+  } else {
+    return false;
+  }
+  return true;
+}
+
+sdk::Result<ScriptedEdit> ParseScriptedEdit(const std::string& text) {
+  auto bad = [&](const std::string& why) {
+    return sdk::Status::Error("CHOREO_VIEWER_EDITS: edit '" + text + "' " + why);
+  };
+  ScriptedEdit e;
+  const size_t dot = text.find('.');
+  if (dot == std::string::npos || dot == 0) return bad("needs OBJECT.PARAM");
+  e.object = text.substr(0, dot);
+  size_t at = text.find_first_of("[=+-", dot + 1);
+  e.param = text.substr(dot + 1, at == std::string::npos ? std::string::npos : at - dot - 1);
+  if (at != std::string::npos && text[at] == '[') {
+    const size_t close = text.find(']', at);
+    if (close == std::string::npos) return bad("has no ']'");
+    const std::string digits = text.substr(at + 1, close - at - 1);
+    char* stop = nullptr;
+    const unsigned long index = std::strtoul(digits.c_str(), &stop, 10);
+    if (digits.empty() || *stop != '\0') return bad("has index '" + digits + "', not a number");
+    e.index = index;
+    at = close + 1;
+    if (at < text.size() && text[at] == '.') {
+      const size_t op = text.find_first_of("=+-", at + 1);
+      e.field = text.substr(at + 1, op == std::string::npos ? std::string::npos : op - at - 1);
+      at = op;
+    }
+  }
+  if (at == std::string::npos || at >= text.size()) return bad("has no '=X', '+' or '-'");
+  e.op = text[at];
+  if (e.op == '=') {
+    const std::string number = text.substr(at + 1);
+    char* stop = nullptr;
+    e.number = std::strtod(number.c_str(), &stop);
+    if (number.empty() || *stop != '\0') return bad("sets '" + number + "', not a number");
+  } else if (at + 1 != text.size()) {
+    return bad("has text after '" + std::string(1, e.op) + "'");
+  }
+  return e;
+}
+
+// Applies one edit the way the widgets do: the value is read, changed as a drag, "add record" or
+// "remove" would change it (AddRecord is theirs) and sent whole through CommitParam.
+sdk::Status ViewerWindow::ApplyScriptedEdit(const std::string& text, const ScriptedEdit& e) {
+  auto bad = [&](const std::string& why) {
+    return sdk::Status::Error("CHOREO_VIEWER_EDITS: edit '" + text + "' " + why);
+  };
+  // the parameter's schema and its current value
+  const sdk::ParamSpec* spec = nullptr;
+  for (const sdk::ViewedObject& o : objects_) {
+    if (o.name != e.object) continue;
+    for (const sdk::ParamSpec& s : o.schema) {
+      if (e.param == s.name) spec = &s;
+    }
+  }
+  if (!spec) return bad("names no parameter '" + e.param + "' of an object '" + e.object + "'");
+  if (!(spec->flags & CHOREO_PARAM_LIVE)) return bad("names a parameter that is not LIVE");
+  auto got = session_.GetParam(e.object, e.param);
+  if (!got.ok()) return got.status();
+  sdk::Value value = got.value();
+  auto* records = std::get_if<sdk::RecordList>(&value);
+  auto* reals = std::get_if<std::vector<double>>(&value);
+  const bool whole = !e.index, element = e.index && e.field.empty();
+  bool fits = false;
+  if (e.op == '+' && whole && records) {
+    AddRecord(*records);
+    fits = true;
+  } else if (e.op == '-' && element && records) {
+    if (*e.index >= records->size()) return bad("removes a record past the end");
+    records->erase(records->begin() + static_cast<std::ptrdiff_t>(*e.index));
+    fits = true;
+  } else if (e.op == '=' && whole) {
+    fits = SetNumber(*spec, e.number, value);
+  } else if (e.op == '=' && element && reals) {
+    if (*e.index >= reals->size()) return bad("sets an element past the end");
+    (*reals)[*e.index] = e.number;
+    fits = true;
+  } else if (e.op == '=' && !element && records) {
+    if (*e.index >= records->size()) return bad("sets a field of a record past the end");
+    sdk::Record& record = (*records)[*e.index];
+    for (uint32_t c = 0; c < spec->child_count; ++c) {
+      auto it = record.fields.find(e.field);
+      if (e.field == spec->children[c].name && it != record.fields.end()) {
+        fits = SetNumber(spec->children[c], e.number, it->second);
+      }
+    }
+  }
+  if (!fits) {
+    return bad("does not fit parameter '" + e.param + "' of type " +
+               sdk::ParamTypeName(spec->type) +
+               " (forms: P=X, P[I]=X, P[I].FIELD=X for REAL/INT, P+, P[I]-)");
+  }
+  return CommitParam(e.object, *spec, value);
+}
+
+void ViewerWindow::ApplyNextScriptedEdit() {
+  // one edit per drawn frame, after the panels were drawn once, so each lands on a drawn panel
+  if (next_edit_ >= edits_.size() || frames_drawn_ < 2) return;
+  const std::string& text = edits_[next_edit_++];
+  auto e = ParseScriptedEdit(text);
+  sdk::Status ok = e.ok() ? ApplyScriptedEdit(text, e.value()) : e.status();
+  if (!ok.ok()) {
+    std::fprintf(stderr, "choreo view: edit '%s' refused: %s\n", text.c_str(),
+                 ok.message().c_str());
+    return;
+  }
+  auto now = session_.GetParam(e.value().object, e.value().param);
+  std::fprintf(stderr, "choreo view: edit '%s' taken: %s = %s\n", text.c_str(),
+               e.value().param.c_str(),
+               now.ok() ? sdk::FormatValue(now.value()).c_str() : now.status().message().c_str());
 }
 
 void ViewerWindow::Labels(const sdk::DrawList& draw, const sdk::Camera& camera) {
@@ -551,7 +871,7 @@ void ViewerWindow::LogFrame(int current, int count, double time, double frame_ms
   const sdk::Camera c = camera_.camera();
   std::fprintf(log_, " eye=%.17g,%.17g,%.17g target=%.17g,%.17g,%.17g picks=%d", c.eye.x, c.eye.y,
                c.eye.z, c.target.x, c.target.y, c.target.z, picks_);
-  std::fprintf(log_, " ms=%.3f step_ms=%.3f\n", frame_ms, step_ms);
+  std::fprintf(log_, " refusals=%zu ms=%.3f step_ms=%.3f\n", refusals_.size(), frame_ms, step_ms);
   // the tests read the log while the window runs
   std::fflush(log_);
 }
@@ -561,6 +881,7 @@ sdk::Status ViewerWindow::Loop() {
   auto frame_start = Clock::now();
   while (!glfwWindowShouldClose(window_)) {
     glfwPollEvents();
+    ApplyNextScriptedEdit();
     int fb_width = 0, fb_height = 0;
     glfwGetFramebufferSize(window_, &fb_width, &fb_height);
     if (fb_width <= 0 || fb_height <= 0) {
