@@ -625,7 +625,7 @@ void ViewerWindow::ObjectsPanel() {
   ImGui::SetNextWindowBgAlpha(0.85f);
   ImGui::Begin("Objects");
   // widgets end a fixed distance from the right edge, so labels stay readable inside records
-  ImGui::PushItemWidth(-9.0f * ImGui::GetFontSize());
+  ImGui::PushItemWidth(-11.0f * ImGui::GetFontSize());
   for (const sdk::ViewedObject& o : objects_) ObjectSection(o);
   ImGui::PopItemWidth();
   ImGui::End();

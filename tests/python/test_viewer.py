@@ -5,9 +5,12 @@ playback, Right steps once, Left and Home scrub back and restore earlier states 
 of mass printed with 17 digits matches the one logged when that frame was first shown), S writes a
 screenshot that shows the scene, Escape closes the window; drags orbit and pan, the wheel zooms and
 a click picks, but not over a panel; a faulting world pauses on its last good frame; --frames
-closes the window by itself. Skipped where Xvfb or xdotool is missing, or where the viewer plugin
+closes the window by itself; a LIVE record list (the antagonistic actuator's animation) is drawn as
+a tree of records, and edits made through the widgets' code (CHOREO_VIEWER_EDITS) add, change and
+remove records, with the kernel's refusal shown under the list. Skipped where Xvfb or xdotool is missing, or where the viewer plugin
 was not built."""
 
+import ast
 import os
 import select
 import shutil
@@ -34,6 +37,19 @@ EXPLODING = """import choreo
 world = choreo.World(dt=0.01)
 world.add("choreo.particles.spring_chain", name="chain", masses=5, stiffness=1e12)
 world.run(until=1.0)
+"""
+
+# a two-DOF arm whose actuator plays two poses: the animation is a LIVE record list
+ANIMATED = """import choreo
+world = choreo.World(dt=5e-4, ground=False)
+arm = world.add("choreo.articulated.character", name="arm", model="rig_arm2",
+                ground_contact=False)
+world.add("choreo.antagonistic.actuator", name="drive", target=arm,
+          low_set_point=[-3.5, -3.5], high_set_point=[3.5, 3.5],
+          animation=[{"time": 0.0, "duration": 0.5, "pose": [0.3, -0.2], "tension": [20.0]},
+                     {"time": 1.0, "duration": 0.8, "pose": [-0.4, 0.5],
+                      "transition": "linear"}])
+world.run(until=2.0)
 """
 
 
@@ -117,18 +133,29 @@ class ViewerTest(TempDirMixin, unittest.TestCase):
 
     # ---- running the viewer and talking to it ----
 
-    def start(self, *args, scene=SHOWCASE, size="640x360"):
+    def start(self, *args, scene=SHOWCASE, size="640x360", **env_extra):
         env = dict(os.environ)
-        env.pop("CHOREO_PLUGIN_PATH", None)
-        env.pop("WAYLAND_DISPLAY", None)
+        for name in ("CHOREO_PLUGIN_PATH", "WAYLAND_DISPLAY", "CHOREO_VIEWER_EXPAND",
+                     "CHOREO_VIEWER_EDITS"):
+            env.pop(name, None)
         env.update(DISPLAY=self.xvfb.display, LIBGL_ALWAYS_SOFTWARE="1",
-                   CHOREO_VIEWER_LOG=self.log)
+                   CHOREO_VIEWER_LOG=self.log, **env_extra)
         stdout = open(os.path.join(self.tmp, "stdout.txt"), "w")
         stderr = open(self.stderr_path, "w")
         self.addCleanup(stdout.close)
         self.addCleanup(stderr.close)
         self.proc = subprocess.Popen([CHOREO, "view", scene, "--size", size, *args], env=env,
                                      stdout=stdout, stderr=stderr, stdin=subprocess.DEVNULL)
+
+    def edit_outcomes(self):
+        """(edit, "taken" or "refused", the rest) of each scripted edit the viewer reported."""
+        out = []
+        for line in self.stderr_text().splitlines():
+            if line.startswith("choreo view: edit '"):
+                edit, rest = line[len("choreo view: edit '"):].split("' ", 1)
+                verdict, detail = rest.split(": ", 1)
+                out.append((edit, verdict, detail))
+        return out
 
     def stderr_text(self):
         with open(self.stderr_path) as f:
@@ -313,6 +340,75 @@ class ViewerTest(TempDirMixin, unittest.TestCase):
         shown = {x["current"]: (x["time"], x["com"]) for x in reversed(lines[:pause_at])}
         self.assertEqual((paused[0]["time"], paused[0]["com"]), shown[paused[0]["current"]])
         self.assertEqual(int(paused[0]["current"]), int(paused[0]["count"]) - 1)
+
+    def test_record_list_edits_go_through_the_kernel_and_the_panel_shows_them(self):
+        scene = os.path.join(self.tmp, "animated.py")
+        with open(scene, "w") as f:
+            f.write(ANIMATED)
+        shot = os.path.join(self.tmp, "panel.png")
+        edits = ["drive.animation+",              # a copy of the last record
+                 "drive.animation[2].time=1.5",   # a field, the whole list set again
+                 "drive.animation[0].m0=500",     # out of m0's range [-100, 100]: refused
+                 "drive.animation[1]-",           # remove the middle record
+                 "drive.animation[0]-", "drive.animation[0]-",
+                 "drive.animation+"]              # to an empty list: the schema's defaults
+        self.start("--frames", "100000", "--screenshot", shot, scene=scene, size="1024x700",
+                   CHOREO_VIEWER_EXPAND="drive.animation", CHOREO_VIEWER_EDITS=";".join(edits))
+        # one edit per frame from the third; then the panel keeps drawing
+        self.wait_for("the edits", lambda l: len(self.edit_outcomes()) == len(edits))
+        after = len(parse_log(self.log))
+        self.wait_for("30 frames after the edits", lambda l: len(l) >= after + 30)
+        outcomes = self.edit_outcomes()
+        self.assertEqual([e for e, _, _ in outcomes], edits)
+        self.assertEqual([v for _, v, _ in outcomes],
+                         ["taken", "taken", "refused", "taken", "taken", "taken", "taken"],
+                         self.diagnostics())
+
+        def records(detail):
+            name, value = detail.split(" = ", 1)
+            self.assertEqual(name, "animation")
+            return ast.literal_eval(value)
+
+        added = records(outcomes[0][2])
+        self.assertEqual(len(added), 3)
+        self.assertEqual(added[2], added[1])
+        moved = records(outcomes[1][2])
+        self.assertEqual([r["time"] for r in moved], [0, 1, 1.5])
+        self.assertEqual(moved[2]["pose"], [-0.4, 0.5])
+        # the kernel's refusal names the object, the field, the value and the range
+        self.assertIn("'drive'", outcomes[2][2])
+        self.assertIn("'animation'[0].m0 = 500 is out of range [-100, 100]", outcomes[2][2])
+        removed = records(outcomes[3][2])
+        self.assertEqual([r["time"] for r in removed], [0, 1.5])
+        self.assertEqual(removed[0]["m0"], 0, "the refused value must not have been kept")
+        self.assertEqual(records(outcomes[5][2]), [])
+        default = records(outcomes[6][2])
+        self.assertEqual(len(default), 1)
+        self.assertEqual((default[0]["time"], default[0]["duration"], default[0]["transition"],
+                          default[0]["pose"]), (0, 1, "hermite", []))
+        # the refusal was kept, and shown under the list, until the next value was taken
+        log = parse_log(self.log)
+        counts = [int(x["refusals"]) for x in log]
+        self.assertIn(1, counts)
+        self.assertEqual(counts[-1], 0)
+        self.assertEqual({x["playing"] for x in log}, {"1"})
+
+        # the screenshot shows the scene and, on the right, the objects panel over it
+        self.key("s")
+        deadline = time.monotonic() + WAIT
+        while not os.path.exists(shot) and time.monotonic() < deadline and self.proc.poll() is None:
+            time.sleep(0.05)
+        self.key("Escape")
+        self.assertEqual(self.proc.wait(timeout=WAIT), 0, self.diagnostics())
+        self.assertIn("wrote " + shot, self.stderr_text())
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", ResourceWarning)
+            image = read_png(shot)[..., :3].astype(np.float64)
+        self.assertEqual(image.shape[:2], (700, 1024))
+        panel = image[60:540, 680:1000]   # inside the 360 px wide panel, 10 px from the right
+        sky = image[600:690, 420:620]     # below the arm, between the panels
+        self.assertLess(panel.mean(), sky.mean() - 60.0, "no dark panel over the light sky")
+        self.assertGreater(panel.std(), 10.0, "the panel holds no text or widgets")
 
     def test_frames_closes_the_window_by_itself(self):
         self.start("--frames", "4")
