@@ -6,7 +6,6 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <cstring>
 #include <map>
 #include <optional>
 #include <set>
@@ -811,6 +810,9 @@ sdk::Status ViewerWindow::ApplyScriptedEdit(const std::string& text, const Scrip
       if (e.field == spec->children[c].name && it != record.fields.end()) {
         fits = SetNumber(spec->children[c], e.number, it->second);
       }
+    }
+    if (!fits) {
+      return bad("names no REAL or INT field '" + e.field + "' of parameter '" + e.param + "'");
     }
   }
   if (!fits) {

@@ -351,7 +351,8 @@ class ViewerTest(TempDirMixin, unittest.TestCase):
                  "drive.animation[0].m0=500",     # out of m0's range [-100, 100]: refused
                  "drive.animation[1]-",           # remove the middle record
                  "drive.animation[0]-", "drive.animation[0]-",
-                 "drive.animation+"]              # to an empty list: the schema's defaults
+                 "drive.animation+",              # to an empty list: the schema's defaults
+                 "drive.bogus=1", "drive.animation[0].joints=2"]  # the edit itself is wrong
         self.start("--frames", "100000", "--screenshot", shot, scene=scene, size="1024x700",
                    CHOREO_VIEWER_EXPAND="drive.animation", CHOREO_VIEWER_EDITS=";".join(edits))
         # one edit per frame from the third; then the panel keeps drawing
@@ -361,7 +362,8 @@ class ViewerTest(TempDirMixin, unittest.TestCase):
         outcomes = self.edit_outcomes()
         self.assertEqual([e for e, _, _ in outcomes], edits)
         self.assertEqual([v for _, v, _ in outcomes],
-                         ["taken", "taken", "refused", "taken", "taken", "taken", "taken"],
+                         ["taken", "taken", "refused", "taken", "taken", "taken", "taken",
+                          "refused", "refused"],
                          self.diagnostics())
 
         def records(detail):
@@ -386,6 +388,9 @@ class ViewerTest(TempDirMixin, unittest.TestCase):
         self.assertEqual(len(default), 1)
         self.assertEqual((default[0]["time"], default[0]["duration"], default[0]["transition"],
                           default[0]["pose"]), (0, 1, "hermite", []))
+        self.assertIn("names no parameter 'bogus' of an object 'drive'", outcomes[7][2])
+        self.assertIn("names no REAL or INT field 'joints' of parameter 'animation'",
+                      outcomes[8][2])
         # the refusal was kept, and shown under the list, until the next value was taken
         log = parse_log(self.log)
         counts = [int(x["refusals"]) for x in log]
