@@ -7,8 +7,8 @@ screenshot that shows the scene, Escape closes the window; drags orbit and pan, 
 a click picks, but not over a panel; a faulting world pauses on its last good frame; --frames
 closes the window by itself; a LIVE record list (the antagonistic actuator's animation) is drawn as
 a tree of records, and edits made through the widgets' code (CHOREO_VIEWER_EDITS) add, change and
-remove records, with the kernel's refusal shown under the list. Skipped where Xvfb or xdotool is missing, or where the viewer plugin
-was not built."""
+remove records, with the kernel's refusal shown under the list. Skipped where Xvfb or xdotool is
+missing, or where the viewer plugin was not built."""
 
 import ast
 import os
