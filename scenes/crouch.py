@@ -120,7 +120,7 @@ for _side in ("l", "r"):
 # k_d = DAMPING · K: at the bound above, k_d dt = I/2 (the most an explicit step damps)
 DAMPING = 0.0125  # s
 # the gains are re-solved from the sampled ground reactions 100 times a second and held between
-# (G8): the same crouch to the millimetre as every step, at about 1.5 times the speed
+# (G8): the same crouch to the millimetre as every step, at about 1.4 times the speed
 # (tests/bench/crouch_bench.py)
 SAMPLE_RATE = 100.0  # Hz
 KEYS = 8  # keyframes on the way down and on the way up
