@@ -147,19 +147,6 @@ void ActuatorController::Warn(const std::string& message, sdk::LogLevel level) c
   if (host_) host_->Log(level, who_ + ": " + message + " [" + DampingText() + "]");
 }
 
-std::vector<double> ActuatorController::PerDof(const std::vector<double>& values, const char* name,
-                                               double fallback) const {
-  const size_t n = dofs_->size();
-  if (values.empty()) return std::vector<double>(n, fallback);
-  if (values.size() == 1) return std::vector<double>(n, values[0]);
-  if (values.size() != n) {
-    throw sdk::Error(who_ + ": parameter '" + name + "' has " + std::to_string(values.size()) +
-                     " values; the actuator drives " + std::to_string(n) +
-                     " DOFs (one value = every DOF)");
-  }
-  return values;
-}
-
 void ActuatorController::CheckAngle(size_t d, double angle, const std::string& where) const {
   const Dof& dof = dofs_->dofs()[d];
   if (!(angle > dof.set_points.low && angle < dof.set_points.high)) {
@@ -175,35 +162,15 @@ void ActuatorController::CheckAngle(size_t d, double angle, const std::string& w
 ActuatorController::ActuatorController(const ActuatorSettings& settings, sdk::Host& host)
     : settings_(settings), host_(&host) {
   who_ = "antagonistic actuator '" + host.Name() + "'";
-  sdk::Object* object = host.Lookup(settings.target);
-  sdk::CharacterAbility* character = object ? object->As<sdk::CharacterAbility>() : nullptr;
-  if (!character) {
-    throw sdk::Error(who_ + ": parameter 'target' = '" + settings.target.name +
-                     "' is not a character simulator added before this actuator (allowed: "
-                     "choreo.articulated.character or choreo.mujoco.character)");
-  }
-  model_ = &character->Model();
+  model_ = &TargetModel(host, settings.target, who_);
   dofs_ = std::make_unique<DofMap>(*model_, settings.joints, who_);
   if (dofs_->size() == 0) {
     throw sdk::Error(who_ + ": character '" + model_->name + "' has no DOF to drive");
   }
   const size_t n = dofs_->size();
-  // set points (G2)
+  ApplySetPoints(*dofs_, settings.low_set_point, settings.high_set_point, who_);  // G2
   const std::vector<Dof>& dofs = dofs_->dofs();
-  const std::vector<double> lows = PerDof(settings.low_set_point, "low_set_point", NAN);
-  const std::vector<double> highs = PerDof(settings.high_set_point, "high_set_point", NAN);
-  for (size_t d = 0; d < n; ++d) {
-    const Dof& dof = dofs[d];
-    dofs_->SetSetPoints(d, {std::isnan(lows[d]) ? dof.set_points.low : lows[d],
-                            std::isnan(highs[d]) ? dof.set_points.high : highs[d]});
-    if (!(dof.set_points.low < dof.lower) || !(dof.set_points.high > dof.upper)) {
-      throw sdk::Error(who_ + ": DOF '" + dof.name + "': set points (" + Num(dof.set_points.low) +
-                       ", " + Num(dof.set_points.high) +
-                       ") rad must lie outside its joint range [" + Num(dof.lower) + ", " +
-                       Num(dof.upper) + "] rad (low < lower limit, high > upper limit)");
-    }
-  }
-  tension_ = PerDof(settings.tension, "tension", 100.0);
+  tension_ = PerDof(settings.tension, n, who_, "tension", 100.0);
   for (size_t d = 0; d < n; ++d) {
     if (!(tension_[d] >= 0.0) || !std::isfinite(tension_[d])) {
       throw sdk::Error(who_ + ": parameter 'tension' of DOF '" + dofs[d].name + "' = " +
@@ -211,7 +178,7 @@ ActuatorController::ActuatorController(const ActuatorSettings& settings, sdk::Ho
     }
   }
   if (!settings.angle.empty()) {
-    angle_ = PerDof(settings.angle, "angle", 0.0);
+    angle_ = PerDof(settings.angle, n, who_, "angle", 0.0);
     for (size_t d = 0; d < n; ++d) {
       CheckAngle(d, angle_[d], "parameter 'angle'");
       const double clamped = std::clamp(angle_[d], dofs[d].lower, dofs[d].upper);
@@ -854,7 +821,8 @@ void ActuatorController::DescribeInterface(sdk::Interface& out) {
 sdk::Status ActuatorController::SetLiveParam(std::string_view name, const sdk::Value& value) {
   try {
     if (name == "tension") {
-      std::vector<double> t = PerDof(std::get<std::vector<double>>(value), "tension", 100.0);
+      std::vector<double> t =
+          PerDof(std::get<std::vector<double>>(value), dofs_->size(), who_, "tension", 100.0);
       for (size_t d = 0; d < t.size(); ++d) {
         if (!(t[d] >= 0.0) || !std::isfinite(t[d])) {
           return sdk::Status::Error(who_ + ": parameter 'tension' of DOF '" +
@@ -865,7 +833,8 @@ sdk::Status ActuatorController::SetLiveParam(std::string_view name, const sdk::V
       tension_ = std::move(t);
       pending_tension_ = true;
     } else if (name == "angle") {
-      std::vector<double> a = PerDof(std::get<std::vector<double>>(value), "angle", 0.0);
+      std::vector<double> a =
+          PerDof(std::get<std::vector<double>>(value), dofs_->size(), who_, "angle", 0.0);
       for (size_t d = 0; d < a.size(); ++d) {
         CheckAngle(d, a[d], "parameter 'angle'");
         a[d] = std::clamp(a[d], dofs_->dofs()[d].lower, dofs_->dofs()[d].upper);

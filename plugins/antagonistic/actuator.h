@@ -133,8 +133,6 @@ class ActuatorController final : public sdk::Controller {
   enum Global : int { kStarted, kNextPose, kLastUpdate, kStable, kGlobals };
 
   std::vector<Pose> ReadAnimation(const sdk::RecordList& records) const;
-  std::vector<double> PerDof(const std::vector<double>& values, const char* name,
-                             double fallback) const;
   void CheckAngle(size_t dof, double angle, const std::string& where) const;
   /// E on the DOFs (θ space) at configuration q (and v when sampling), time t, counting `what`.
   void EstimateLoads(const sdk::StepContext& ctx, const double* q, const double* v, bool current,

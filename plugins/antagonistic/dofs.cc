@@ -4,7 +4,10 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <set>
+#include <sstream>
 
+#include "choreo/sdk/character_interface.h"
+#include "choreo/sdk/object.h"
 #include "choreo/sdk/status.h"
 
 namespace choreo::antagonistic {
@@ -26,6 +29,13 @@ Eigen::Vector3d LogOf(const double* wxyz) {
   const double s = xyz.norm();
   if (s < 1e-12) return 2.0 * xyz;  // first order: φ = 2·(x, y, z)
   return xyz * (2.0 * std::atan2(s, q.w()) / s);
+}
+
+std::string Num(double x) {
+  std::ostringstream s;
+  s.precision(6);
+  s << x;
+  return s.str();
 }
 
 std::vector<std::string> SplitNames(std::string_view text) {
@@ -57,6 +67,47 @@ std::string JointList(const sdk::CharacterModel& model) {
 }
 
 }  // namespace
+
+const sdk::CharacterModel& TargetModel(sdk::Host& host, const sdk::ObjectRef& target,
+                                       const std::string& who) {
+  sdk::Object* object = host.Lookup(target);
+  sdk::CharacterAbility* character = object ? object->As<sdk::CharacterAbility>() : nullptr;
+  if (!character) {
+    throw sdk::Error(who + ": parameter 'target' = '" + target.name +
+                     "' is not a character simulator added before it (allowed: "
+                     "choreo.articulated.character or choreo.mujoco.character)");
+  }
+  return character->Model();
+}
+
+std::vector<double> PerDof(const std::vector<double>& values, size_t n, const std::string& who,
+                           const char* name, double fallback) {
+  if (values.empty()) return std::vector<double>(n, fallback);
+  if (values.size() == 1) return std::vector<double>(n, values[0]);
+  if (values.size() != n) {
+    throw sdk::Error(who + ": parameter '" + name + "' has " + std::to_string(values.size()) +
+                     " values; it drives " + std::to_string(n) + " DOFs (one value = every DOF)");
+  }
+  return values;
+}
+
+void ApplySetPoints(DofMap& map, const std::vector<double>& low, const std::vector<double>& high,
+                    const std::string& who) {
+  const size_t n = map.size();
+  const std::vector<double> lows = PerDof(low, n, who, "low_set_point", NAN);
+  const std::vector<double> highs = PerDof(high, n, who, "high_set_point", NAN);
+  for (size_t d = 0; d < n; ++d) {
+    const Dof& dof = map.dofs()[d];
+    map.SetSetPoints(d, {std::isnan(lows[d]) ? dof.set_points.low : lows[d],
+                         std::isnan(highs[d]) ? dof.set_points.high : highs[d]});
+    if (!(dof.set_points.low < dof.lower) || !(dof.set_points.high > dof.upper)) {
+      throw sdk::Error(who + ": DOF '" + dof.name + "': set points (" + Num(dof.set_points.low) +
+                       ", " + Num(dof.set_points.high) +
+                       ") rad must lie outside its joint range [" + Num(dof.lower) + ", " +
+                       Num(dof.upper) + "] rad (low < lower limit, high > upper limit)");
+    }
+  }
+}
 
 Eigen::Matrix3d RightJacobian(const Eigen::Vector3d& phi) {
   const double a = phi.norm();

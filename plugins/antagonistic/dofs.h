@@ -12,6 +12,8 @@
 #include <vector>
 
 #include "choreo/sdk/character.h"
+#include "choreo/sdk/host.h"
+#include "choreo/sdk/params.h"
 #include "gains.h"
 
 namespace choreo::antagonistic {
@@ -65,6 +67,21 @@ class DofMap {
   };
   std::vector<Ball> balls_;
 };
+
+/// The model of the character simulator `target` names, or sdk::Error naming `who`, the object
+/// and what is allowed (either engine's character, added before `who`).
+const sdk::CharacterModel& TargetModel(sdk::Host& host, const sdk::ObjectRef& target,
+                                       const std::string& who);
+
+/// A per-DOF list from a parameter: [] = `fallback` everywhere, one value = every DOF, else
+/// exactly n values (sdk::Error naming `who`, the parameter and both counts).
+std::vector<double> PerDof(const std::vector<double>& values, size_t n, const std::string& who,
+                           const char* name, double fallback);
+
+/// Applies the `low_set_point` and `high_set_point` parameters to `map` (each [] = G2's default,
+/// one value or one per DOF); sdk::Error when a set point is not outside its DOF's joint range.
+void ApplySetPoints(DofMap& map, const std::vector<double>& low, const std::vector<double>& high,
+                    const std::string& who);
 
 /// J_r(φ) and J_r(φ)⁻¹, the right Jacobian of SO(3) at the rotation vector φ and its inverse.
 Eigen::Matrix3d RightJacobian(const Eigen::Vector3d& phi);

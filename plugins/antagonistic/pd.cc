@@ -34,43 +34,17 @@ sdk::FieldList<PdSettings> PdSettings::Fields() {
                  "theta_H per DOF for the probe 'antagonistic_gains' ([] = upper limit + 0.5)."));
 }
 
-namespace {
-std::vector<double> Spread(const std::vector<double>& v, size_t n, const std::string& who,
-                           const char* name, double fallback) {
-  if (v.empty()) return std::vector<double>(n, fallback);
-  if (v.size() == 1) return std::vector<double>(n, v[0]);
-  if (v.size() != n) {
-    throw sdk::Error(who + ": parameter '" + name + "' has " + std::to_string(v.size()) +
-                     " values; it drives " + std::to_string(n) + " DOFs (one value = every DOF)");
-  }
-  return v;
-}
-}  // namespace
-
 PdController::PdController(const PdSettings& settings, sdk::Host& host)
     : settings_(settings), host_(&host) {
   who_ = "antagonistic PD '" + host.Name() + "'";
-  sdk::Object* object = host.Lookup(settings.target);
-  sdk::CharacterAbility* character = object ? object->As<sdk::CharacterAbility>() : nullptr;
-  if (!character) {
-    throw sdk::Error(who_ + ": parameter 'target' = '" + settings.target.name +
-                     "' is not a character simulator added before this controller (allowed: "
-                     "choreo.articulated.character or choreo.mujoco.character)");
-  }
-  model_ = &character->Model();
+  model_ = &TargetModel(host, settings.target, who_);
   dofs_ = std::make_unique<DofMap>(*model_, settings.joints, who_);
   const size_t n = dofs_->size();
-  const std::vector<Dof>& dofs = dofs_->dofs();
-  const std::vector<double> lows = Spread(settings.low_set_point, n, who_, "low_set_point", NAN);
-  const std::vector<double> highs = Spread(settings.high_set_point, n, who_, "high_set_point", NAN);
-  for (size_t d = 0; d < n; ++d) {
-    dofs_->SetSetPoints(d, {std::isnan(lows[d]) ? dofs[d].set_points.low : lows[d],
-                            std::isnan(highs[d]) ? dofs[d].set_points.high : highs[d]});
-  }
-  stiffness_ = Spread(settings.stiffness, n, who_, "stiffness", 100.0);
-  if (!settings.angle.empty()) angle_ = Spread(settings.angle, n, who_, "angle", 0.0);
+  ApplySetPoints(*dofs_, settings.low_set_point, settings.high_set_point, who_);
+  stiffness_ = PerDof(settings.stiffness, n, who_, "stiffness", 100.0);
+  if (!settings.angle.empty()) angle_ = PerDof(settings.angle, n, who_, "angle", 0.0);
   if (!settings.set_point.empty())
-    set_point_ = Spread(settings.set_point, n, who_, "set_point", 0.0);
+    set_point_ = PerDof(settings.set_point, n, who_, "set_point", 0.0);
   q_.assign(static_cast<size_t>(model_->nq), 0.0);
   load_.assign(static_cast<size_t>(model_->nv), 0.0);
   theta_.assign(n, 0.0), theta_dot_.assign(n, 0.0), e_.assign(n, 0.0), torque_.assign(n, 0.0);
@@ -202,7 +176,7 @@ sdk::Status PdController::SetLiveParam(std::string_view name, const sdk::Value& 
   }
   try {
     stiffness_ =
-        Spread(std::get<std::vector<double>>(value), dofs_->size(), who_, "stiffness", 100.0);
+        PerDof(std::get<std::vector<double>>(value), dofs_->size(), who_, "stiffness", 100.0);
   } catch (const sdk::Error& e) {
     return sdk::Status::Error(e.what());
   }

@@ -387,6 +387,10 @@ class AntagonisticInputTest(TempDirMixin, unittest.TestCase):
         err = self.failing("world.add('choreo.antagonistic.actuator', target=arm, "
                            "animation=[{'time': 1, 'pose': [9]}])\n")
         self.assertIn("animation[0] 'pose' of DOF 'hinge' = 9 rad", err)
+        err = self.failing("world.add('choreo.antagonistic.actuator', target=arm, "
+                           "low_set_point=[-3.0])\n")
+        self.assertIn("DOF 'hinge': set points (-3, 3.9) rad must lie outside its joint range "
+                      "[-3.4, 3.4] rad", err)
 
     def test_infeasible_and_unstable_requests_are_reported(self):
         # below K_min at the horizontal (7.63 N·m/rad): raised, with the numbers in the warning
