@@ -749,13 +749,7 @@ void ActuatorController::Compute(const sdk::StepContext& ctx, sdk::StateView sta
 
 void ActuatorController::DescribeInterface(sdk::Interface& out) {
   const size_t n = dofs_->size();
-  auto column = [n](int slot) {
-    return [n, slot](sdk::ConstStateView s, sdk::ProbeValue& v) {
-      v.data.resize(n);
-      for (size_t d = 0; d < n; ++d) v.data[d] = s.aux[kPerDof * d + static_cast<size_t>(slot)];
-      v.shape = {static_cast<int64_t>(n)};
-    };
-  };
+  auto column = [n](int slot) { return AuxColumn(n, kPerDof, static_cast<size_t>(slot)); };
   out.probes.push_back({"gains", "Spring gains per DOF (DOFs x 2: k_L, k_H), N*m/rad.",
                         [n](sdk::ConstStateView s, sdk::ProbeValue& v) {
                           v.data.resize(2 * n);

@@ -109,6 +109,15 @@ void ApplySetPoints(DofMap& map, const std::vector<double>& low, const std::vect
   }
 }
 
+std::function<void(sdk::ConstStateView, sdk::ProbeValue&)> AuxColumn(size_t n, size_t stride,
+                                                                     size_t slot) {
+  return [n, stride, slot](sdk::ConstStateView s, sdk::ProbeValue& v) {
+    v.data.resize(n);
+    for (size_t d = 0; d < n; ++d) v.data[d] = s.aux[stride * d + slot];
+    v.shape = {static_cast<int64_t>(n)};
+  };
+}
+
 Eigen::Matrix3d RightJacobian(const Eigen::Vector3d& phi) {
   const double a = phi.norm();
   const Eigen::Matrix3d K = Hat(phi);

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <functional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -14,6 +15,7 @@
 #include "choreo/sdk/character.h"
 #include "choreo/sdk/host.h"
 #include "choreo/sdk/params.h"
+#include "choreo/sdk/state.h"
 #include "gains.h"
 
 namespace choreo::antagonistic {
@@ -82,6 +84,11 @@ std::vector<double> PerDof(const std::vector<double>& values, size_t n, const st
 /// one value or one per DOF); sdk::Error when a set point is not outside its DOF's joint range.
 void ApplySetPoints(DofMap& map, const std::vector<double>& low, const std::vector<double>& high,
                     const std::string& who);
+
+/// A probe's reader of one per-DOF value kept in an object's aux state, `stride` values per DOF,
+/// the value at `slot` of each (n values, shape {n}).
+std::function<void(sdk::ConstStateView, sdk::ProbeValue&)> AuxColumn(size_t n, size_t stride,
+                                                                     size_t slot);
 
 /// J_r(φ) and J_r(φ)⁻¹, the right Jacobian of SO(3) at the rotation vector φ and its inverse.
 Eigen::Matrix3d RightJacobian(const Eigen::Vector3d& phi);

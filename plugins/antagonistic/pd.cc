@@ -133,13 +133,7 @@ void PdController::Compute(const sdk::StepContext& ctx, sdk::StateView state,
 
 void PdController::DescribeInterface(sdk::Interface& out) {
   const size_t n = dofs_->size();
-  auto column = [n](int slot) {
-    return [n, slot](sdk::ConstStateView s, sdk::ProbeValue& v) {
-      v.data.resize(n);
-      for (size_t d = 0; d < n; ++d) v.data[d] = s.aux[kPerDof * d + static_cast<size_t>(slot)];
-      v.shape = {static_cast<int64_t>(n)};
-    };
-  };
+  auto column = [n](int slot) { return AuxColumn(n, kPerDof, static_cast<size_t>(slot)); };
   out.probes.push_back(
       {"pd_gains", "The PD setting per DOF (DOFs x 3: k_s N*m/rad, theta_d rad, k_d N*m*s/rad).",
        [n](sdk::ConstStateView s, sdk::ProbeValue& v) {
