@@ -3,7 +3,6 @@
 // by finite differences through Integrate, the momenta of kinematics.h, a hinge's inertia about
 // its axis; and ceres::Jet derivatives of inverse dynamics against finite differences.
 #include "choreo/sdk/dynamics.h"
-#include "choreo/sdk/force_source.h"
 
 #include <gtest/gtest.h>
 
@@ -11,6 +10,7 @@
 #include <random>
 
 #include "choreo/sdk/character.h"
+#include "choreo/sdk/force_source.h"
 #include "choreo/sdk/kinematics.h"
 #include "test_characters.h"
 
