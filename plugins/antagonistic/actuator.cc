@@ -162,7 +162,7 @@ void ActuatorController::CheckAngle(size_t d, double angle, const std::string& w
 ActuatorController::ActuatorController(const ActuatorSettings& settings, sdk::Host& host)
     : settings_(settings), host_(&host) {
   who_ = "antagonistic actuator '" + host.Name() + "'";
-  model_ = &TargetModel(host, settings.target, who_);
+  model_ = &sdk::TargetCharacter(host, settings.target, "this actuator");
   dofs_ = std::make_unique<DofMap>(*model_, settings.joints, who_);
   if (dofs_->size() == 0) {
     throw sdk::Error(who_ + ": character '" + model_->name + "' has no DOF to drive");
@@ -297,10 +297,7 @@ sdk::Status ActuatorController::Prepare(sdk::PrepareContext& scene) {
   target_index_ = index.value();
   sdk::Object* target = host_->Lookup(settings_.target);
   if (settings_.compensation == Compensation::kAll) {
-    std::string names = settings_.loads;
-    std::replace(names.begin(), names.end(), ',', ' ');
-    std::istringstream in(names);
-    for (std::string name; in >> name;) {
+    for (const std::string& name : sdk::SplitNames(settings_.loads)) {
       sdk::ObjectRef ref;
       ref.name = name;
       sdk::Object* object = host_->Lookup(ref);
@@ -389,21 +386,24 @@ void ActuatorController::CheckStep() const {
   }
 }
 
-double ActuatorController::DamperOf(double tension, size_t d) const {
-  switch (settings_.damping_mode) {
+double DamperGain(DampingMode mode, double damping, double tension, double inertia) {
+  switch (mode) {
     case DampingMode::kPaper:
       return 0.1 * tension;
     case DampingMode::kRatio:
-      return settings_.damping * tension;
-    case DampingMode::kZeta: {
-      const int v = dofs_->dofs()[d].v;
-      const double I = mass_.rows() > v ? mass_(v, v) : 0.0;
-      return 2.0 * settings_.damping * std::sqrt(tension * I);
-    }
+      return damping * tension;
+    case DampingMode::kZeta:
+      return 2.0 * damping * std::sqrt(tension * inertia);
     case DampingMode::kAbsolute:
-      return settings_.damping;
+      return damping;
   }
   return 0.0;
+}
+
+double ActuatorController::DamperOf(double tension, size_t d) const {
+  const int v = dofs_->dofs()[d].v;
+  const double inertia = mass_.rows() > v ? mass_(v, v) : 0.0;  // the zeta mode's only
+  return DamperGain(settings_.damping_mode, settings_.damping, tension, inertia);
 }
 
 void ActuatorController::EstimateLoads(const sdk::StepContext& ctx, const double* q,

@@ -35,6 +35,10 @@ enum class DampingMode : int {
   kZeta,      ///< k_d = 2ζ√(K·I), ζ = `damping`, I = the DOF's mass-matrix diagonal
   kAbsolute,  ///< k_d = `damping` (N·m·s/rad)
 };
+/// k_d of `mode` at tension K (N·m/rad) on a DOF of mass-matrix diagonal `inertia`: 0.1 s·K,
+/// `damping`·K, 2·`damping`·√(K·inertia), or `damping` itself (G3).
+double DamperGain(DampingMode mode, double damping, double tension, double inertia);
+
 /// Where E is evaluated (§4.3).
 enum class UpdateMethod : int {
   kPredict,  ///< at the kinematic preview: the DOFs at their transition angles, at rest

@@ -38,21 +38,6 @@ std::string Num(double x) {
   return s.str();
 }
 
-std::vector<std::string> SplitNames(std::string_view text) {
-  std::vector<std::string> out;
-  std::string cur;
-  for (char c : text) {
-    if (c == ' ' || c == ',' || c == '\t' || c == '\n') {
-      if (!cur.empty()) out.push_back(cur);
-      cur.clear();
-    } else {
-      cur += c;
-    }
-  }
-  if (!cur.empty()) out.push_back(cur);
-  return out;
-}
-
 std::string JointList(const sdk::CharacterModel& model) {
   std::string names;
   for (const sdk::Body& b : model.bodies) {
@@ -67,18 +52,6 @@ std::string JointList(const sdk::CharacterModel& model) {
 }
 
 }  // namespace
-
-const sdk::CharacterModel& TargetModel(sdk::Host& host, const sdk::ObjectRef& target,
-                                       const std::string& who) {
-  sdk::Object* object = host.Lookup(target);
-  sdk::CharacterAbility* character = object ? object->As<sdk::CharacterAbility>() : nullptr;
-  if (!character) {
-    throw sdk::Error(who + ": parameter 'target' = '" + target.name +
-                     "' is not a character simulator added before it (allowed: "
-                     "choreo.articulated.character or choreo.mujoco.character)");
-  }
-  return character->Model();
-}
 
 std::vector<double> PerDof(const std::vector<double>& values, size_t n, const std::string& who,
                            const char* name, double fallback) {
@@ -191,7 +164,7 @@ void DofMap::AddJoint(const sdk::CharacterModel& model, int body, int component)
 }
 
 DofMap::DofMap(const sdk::CharacterModel& model, std::string_view joints, const std::string& who) {
-  const std::vector<std::string> names = SplitNames(joints);
+  const std::vector<std::string> names = sdk::SplitNames(joints);
   if (names.empty()) {
     for (size_t b = 0; b < model.bodies.size(); ++b) {
       const sdk::JointType t = model.bodies[b].joint.type;

@@ -70,11 +70,6 @@ class DofMap {
   std::vector<Ball> balls_;
 };
 
-/// The model of the character simulator `target` names, or sdk::Error naming `who`, the object
-/// and what is allowed (either engine's character, added before `who`).
-const sdk::CharacterModel& TargetModel(sdk::Host& host, const sdk::ObjectRef& target,
-                                       const std::string& who);
-
 /// A per-DOF list from a parameter: [] = `fallback` everywhere, one value = every DOF, else
 /// exactly n values (sdk::Error naming `who`, the parameter and both counts).
 std::vector<double> PerDof(const std::vector<double>& values, size_t n, const std::string& who,

@@ -37,7 +37,7 @@ sdk::FieldList<PdSettings> PdSettings::Fields() {
 PdController::PdController(const PdSettings& settings, sdk::Host& host)
     : settings_(settings), host_(&host) {
   who_ = "antagonistic PD '" + host.Name() + "'";
-  model_ = &TargetModel(host, settings.target, who_);
+  model_ = &sdk::TargetCharacter(host, settings.target, "this controller");
   dofs_ = std::make_unique<DofMap>(*model_, settings.joints, who_);
   const size_t n = dofs_->size();
   ApplySetPoints(*dofs_, settings.low_set_point, settings.high_set_point, who_);
@@ -75,19 +75,9 @@ sdk::Status PdController::Prepare(sdk::PrepareContext& scene) {
 }
 
 double PdController::DamperOf(double k, size_t d) const {
-  switch (settings_.damping_mode) {
-    case DampingMode::kPaper:
-      return 0.1 * k;
-    case DampingMode::kRatio:
-      return settings_.damping * k;
-    case DampingMode::kZeta: {
-      const int v = dofs_->dofs()[d].v;
-      return 2.0 * settings_.damping * std::sqrt(k * mass_(v, v));
-    }
-    case DampingMode::kAbsolute:
-      return settings_.damping;
-  }
-  return 0.0;
+  const int v = dofs_->dofs()[d].v;
+  const double inertia = mass_.rows() > v ? mass_(v, v) : 0.0;  // the zeta mode's only
+  return DamperGain(settings_.damping_mode, settings_.damping, k, inertia);
 }
 
 void PdController::Compute(const sdk::StepContext& ctx, sdk::StateView state,

@@ -458,30 +458,11 @@ void ArticulatedCharacter::DescribeInterface(sdk::Interface& out) {
                           v.shape = {};
                         },
                         true});
-  out.probes.push_back({"contact_forces",
-                        "The ground's force on each contact point (contacts × 3, world N) at the "
-                        "state, by the penalty and friction law the step applies.",
-                        [this](sdk::ConstStateView s, sdk::ProbeValue& v) {
-                          std::vector<sdk::ExternalForce<double>> f;
-                          GroundForces(s.q.data(), s.v.data(), s.aux, f);
-                          v.data.clear();
-                          for (const auto& e : f) {
-                            v.data.insert(v.data.end(), e.force.data(), e.force.data() + 3);
-                          }
-                          v.shape = {static_cast<int64_t>(f.size()), 3};
-                        },
-                        true});
-  out.probes.push_back({"contact_force_total",
-                        "The sum of 'contact_forces' (3, world N): m g up when standing still.",
-                        [this](sdk::ConstStateView s, sdk::ProbeValue& v) {
-                          std::vector<sdk::ExternalForce<double>> f;
-                          GroundForces(s.q.data(), s.v.data(), s.aux, f);
-                          Eigen::Vector3d total = Eigen::Vector3d::Zero();
-                          for (const auto& e : f) total += e.force;
-                          v.data.assign(total.data(), total.data() + 3);
-                          v.shape = {3};
-                        },
-                        true});
+  sdk::AddContactForceProbes(
+      [this](sdk::ConstStateView s, std::vector<sdk::ExternalForce<double>>& f) {
+        GroundForces(s.q.data(), s.v.data(), s.aux, f);
+      },
+      "by the penalty and friction law the step applies", out);
   out.probes.push_back({"contact_gains", "Stiffness (N/m) and damping (N·s/m) of each contact point in use (contacts × 2).",
                         [this](sdk::ConstStateView, sdk::ProbeValue& v) {
                           v.data.clear();

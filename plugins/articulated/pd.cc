@@ -48,14 +48,7 @@ PdController::PdController(const PdSettings& settings, sdk::Host& host)
       kp_list_(settings.kp_list),
       kd_list_(settings.kd_list),
       settings_(settings) {
-  sdk::Object* object = host.Lookup(target_);
-  sdk::CharacterAbility* character = object ? object->As<sdk::CharacterAbility>() : nullptr;
-  if (!character) {
-    throw sdk::Error("parameter 'target' = '" + target_.name +
-                     "' is not a character simulator added before this controller (allowed: "
-                     "choreo.articulated.character or choreo.mujoco.character)");
-  }
-  model_ = &character->Model();
+  model_ = &sdk::TargetCharacter(host, target_, "this controller");
   const size_t nv = static_cast<size_t>(model_->nv);
   for (const auto* list : {&kp_list_, &kd_list_}) {
     if (!list->empty() && list->size() != nv) {

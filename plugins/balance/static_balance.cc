@@ -46,21 +46,6 @@ Eigen::Vector2d Centroid(const std::vector<Eigen::Vector2d>& hull) {
   return area > 1e-14 ? Eigen::Vector2d(mean + sum / area) : mean;
 }
 
-std::vector<std::string> SplitNames(const std::string& text) {
-  std::vector<std::string> out;
-  std::string cur;
-  for (char c : text) {
-    if (c == ' ' || c == ',' || c == '\t') {
-      if (!cur.empty()) out.push_back(cur);
-      cur.clear();
-    } else {
-      cur += c;
-    }
-  }
-  if (!cur.empty()) out.push_back(cur);
-  return out;
-}
-
 std::string BodyNames(const sdk::CharacterModel& model) {
   std::string out;
   for (const sdk::Body& b : model.bodies) out += (out.empty() ? "" : ", ") + b.name;
@@ -206,14 +191,7 @@ sdk::FieldList<StaticBalanceSettings> StaticBalanceSettings::Fields() {
 
 StaticBalance::StaticBalance(const StaticBalanceSettings& settings, sdk::Host& host)
     : settings_(settings), target_(settings.target), name_(host.Name()) {
-  sdk::Object* object = host.Lookup(target_);
-  sdk::CharacterAbility* character = object ? object->As<sdk::CharacterAbility>() : nullptr;
-  if (!character) {
-    throw sdk::Error("parameter 'target' = '" + target_.name +
-                     "' is not a character simulator added before this controller (allowed: "
-                     "choreo.articulated.character or choreo.mujoco.character)");
-  }
-  model_ = &character->Model();
+  model_ = &sdk::TargetCharacter(host, target_, "this controller");
   const sdk::CharacterModel& m = *model_;
   const sdk::JointType root = m.bodies.empty() ? sdk::JointType::kFixed : m.bodies[0].joint.type;
   if (m.bodies.empty() || (root != sdk::JointType::kFree && root != sdk::JointType::kFreeEuler)) {
@@ -236,7 +214,7 @@ StaticBalance::StaticBalance(const StaticBalanceSettings& settings, sdk::Host& h
   mass_ = m.TotalMass();
 
   // the feet: given names, or the default feet
-  std::vector<std::string> names = SplitNames(settings.feet);
+  std::vector<std::string> names = sdk::SplitNames(settings.feet);
   if (names.empty()) {
     auto found = sdk::DefaultFeet(m);
     if (!found.ok()) {

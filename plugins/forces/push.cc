@@ -53,14 +53,7 @@ sdk::FieldList<PushSettings> PushSettings::Fields() {
 
 Push::Push(const PushSettings& settings, sdk::Host& host) : settings_(settings) {
   const sdk::ObjectRef& target = settings_.target;
-  sdk::Object* object = host.Lookup(target);
-  sdk::CharacterAbility* character = object ? object->As<sdk::CharacterAbility>() : nullptr;
-  if (!character) {
-    throw sdk::Error("parameter 'target' = '" + target.name +
-                     "' is not a character simulator added before this push (allowed: "
-                     "choreo.articulated.character or choreo.mujoco.character)");
-  }
-  model_ = &character->Model();
+  model_ = &sdk::TargetCharacter(host, target, "this push");
   if (!settings_.body.empty()) {
     const auto& bodies = model_->bodies;
     auto it = std::find_if(bodies.begin(), bodies.end(),

@@ -216,30 +216,11 @@ std::vector<sdk::CommandSlot> MujocoCharacter::CommandSlots() const {
 
 void MujocoCharacter::DescribeInterface(sdk::Interface& out) {
   sdk::AddCharacterInterface(model_, out);
-  out.probes.push_back({"contact_forces",
-                        "The ground's force on each contact point (contacts × 3, world N) at the "
-                        "state, held still (MuJoCo's soft contact at zero acceleration).",
-                        [this](sdk::ConstStateView s, sdk::ProbeValue& v) {
-                          std::vector<sdk::ExternalForce<double>> f;
-                          GroundForces(s.q.data(), s.v.data(), f);
-                          v.data.clear();
-                          for (const auto& e : f) {
-                            v.data.insert(v.data.end(), e.force.data(), e.force.data() + 3);
-                          }
-                          v.shape = {static_cast<int64_t>(f.size()), 3};
-                        },
-                        true});
-  out.probes.push_back({"contact_force_total",
-                        "The sum of 'contact_forces' (3, world N): m g up when standing still.",
-                        [this](sdk::ConstStateView s, sdk::ProbeValue& v) {
-                          std::vector<sdk::ExternalForce<double>> f;
-                          GroundForces(s.q.data(), s.v.data(), f);
-                          Eigen::Vector3d total = Eigen::Vector3d::Zero();
-                          for (const auto& e : f) total += e.force;
-                          v.data.assign(total.data(), total.data() + 3);
-                          v.shape = {3};
-                        },
-                        true});
+  sdk::AddContactForceProbes(
+      [this](sdk::ConstStateView s, std::vector<sdk::ExternalForce<double>>& f) {
+        GroundForces(s.q.data(), s.v.data(), f);
+      },
+      "held still (MuJoCo's soft contact at zero acceleration)", out);
 }
 
 void MujocoCharacter::Draw(sdk::ConstStateView state, sdk::DrawList& out) const {

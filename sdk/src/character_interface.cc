@@ -5,6 +5,7 @@
 #include <string>
 
 #include "choreo/sdk/bvh.h"
+#include "choreo/sdk/host.h"
 #include "choreo/sdk/kinematics.h"
 
 namespace choreo::sdk {
@@ -234,6 +235,33 @@ void DrawCharacter(const CharacterModel& model, const double* q, const Color& co
       }
     }
   }
+}
+
+const CharacterModel& TargetCharacter(Host& host, const ObjectRef& target,
+                                      std::string_view what) {
+  Object* object = host.Lookup(target);
+  CharacterAbility* character = object ? object->As<CharacterAbility>() : nullptr;
+  if (!character) {
+    throw Error("parameter 'target' = '" + target.name +
+                "' is not a character simulator added before " + std::string(what) +
+                " (allowed: choreo.articulated.character or choreo.mujoco.character)");
+  }
+  return character->Model();
+}
+
+std::vector<std::string> SplitNames(std::string_view text) {
+  std::vector<std::string> out;
+  std::string cur;
+  for (char c : text) {
+    if (c == ' ' || c == ',' || c == '\t' || c == '\n') {
+      if (!cur.empty()) out.push_back(cur);
+      cur.clear();
+    } else {
+      cur += c;
+    }
+  }
+  if (!cur.empty()) out.push_back(cur);
+  return out;
 }
 
 }  // namespace choreo::sdk

@@ -1,6 +1,7 @@
 // Forces at a hypothetical state (force_source.h).
 #include "choreo/sdk/force_source.h"
 
+#include <string>
 #include <vector>
 
 #include "choreo/sdk/assert.h"
@@ -54,6 +55,32 @@ void AddGeneralizedForce(const CharacterModel& model, const double* q,
   tau.resize(static_cast<size_t>(model.nv));
   StaticLoads(model, q, Eigen::Vector3d::Zero(), forces, ws.kin, tau.data());
   for (int i = 0; i < model.nv; ++i) out[i] += tau[static_cast<size_t>(i)];
+}
+
+void AddContactForceProbes(ContactForcesFn forces, std::string_view how, Interface& out) {
+  out.probes.push_back(
+      {"contact_forces",
+       "The ground's force on each contact point (contacts × 3, world N) at the state, " +
+           std::string(how) + ".",
+       [forces](ConstStateView s, ProbeValue& v) {
+         std::vector<ExternalForce<double>> f;
+         forces(s, f);
+         v.data.clear();
+         for (const auto& e : f) v.data.insert(v.data.end(), e.force.data(), e.force.data() + 3);
+         v.shape = {static_cast<int64_t>(f.size()), 3};
+       },
+       true});
+  out.probes.push_back({"contact_force_total",
+                        "The sum of 'contact_forces' (3, world N): m g up when standing still.",
+                        [forces](ConstStateView s, ProbeValue& v) {
+                          std::vector<ExternalForce<double>> f;
+                          forces(s, f);
+                          Eigen::Vector3d total = Eigen::Vector3d::Zero();
+                          for (const auto& e : f) total += e.force;
+                          v.data.assign(total.data(), total.data() + 3);
+                          v.shape = {3};
+                        },
+                        true});
 }
 
 }  // namespace choreo::sdk

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "choreo/sdk/character.h"
@@ -41,6 +42,17 @@ class CHOREO_SDK_API CharacterAbility : public Ability {
 };
 
 class Host;
+
+/// The model of the character simulator `target` refers to (an object with CharacterAbility),
+/// for the objects that drive or push one. Throws sdk::Error "parameter 'target' = 'N' is not a
+/// character simulator added before <what> (allowed: choreo.articulated.character or
+/// choreo.mujoco.character)" otherwise; `what` names the asking object ("this push").
+CHOREO_SDK_API const CharacterModel& TargetCharacter(Host& host, const ObjectRef& target,
+                                                     std::string_view what);
+
+/// The names of a name-list parameter (joints, feet, loads): separated by spaces, tabs, newlines
+/// or commas; empty entries dropped.
+CHOREO_SDK_API std::vector<std::string> SplitNames(std::string_view text);
 
 /// The character the settings name: LoadCharacter on `model`, then PlaceFixedRoots. The error
 /// starts with "parameter 'model': ". Every engine loads through this, so characters are placed

@@ -4,6 +4,8 @@
 // pose it has not reached yet (prediction) or at the current state (sampling).
 #pragma once
 
+#include <functional>
+#include <string_view>
 #include <vector>
 
 #include "choreo/sdk/dynamics.h"
@@ -68,5 +70,15 @@ CHOREO_SDK_API void StaticLoads(const CharacterModel& model, const double* q,
 CHOREO_SDK_API void AddGeneralizedForce(const CharacterModel& model, const double* q,
                                         std::span<const ExternalForce<double>> forces,
                                         DynamicsWorkspace<double>& ws, double* out);
+
+/// The ground's force on each contact point of a character at a state (world N, one per
+/// ContactPoint, in order): what an engine computes for AddContactForceProbes.
+using ContactForcesFn = std::function<void(ConstStateView, std::vector<ExternalForce<double>>&)>;
+
+/// Adds the recorded probes `contact_forces` (contacts × 3, world N) and `contact_force_total`
+/// (3) of a character engine, both from `forces`; `how` ends the first probe's doc (how the
+/// engine evaluates the forces at a state).
+CHOREO_SDK_API void AddContactForceProbes(ContactForcesFn forces, std::string_view how,
+                                          Interface& out);
 
 }  // namespace choreo::sdk
