@@ -1,10 +1,19 @@
 // Worker threads for stepping independent simulators and controllers in parallel.
 #include "thread_pool.h"
 
+#include <pthread.h>
+
 namespace choreo::core {
 
 ThreadPool::ThreadPool(int threads) {
-  for (int i = 1; i < threads; ++i) workers_.emplace_back([this] { WorkerLoop(); });
+  for (int i = 1; i < threads; ++i) {
+    workers_.emplace_back([this] {
+      // named so a debugger, top -H and the tests tell the world's workers from the threads that
+      // libraries start on their own (Embree's TBB starts some when a device is released)
+      pthread_setname_np(pthread_self(), "choreo-worker");
+      WorkerLoop();
+    });
+  }
 }
 
 ThreadPool::~ThreadPool() {

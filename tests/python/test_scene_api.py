@@ -128,7 +128,13 @@ class SceneApiTest(TempDirMixin, unittest.TestCase):
 
     def test_dropped_worlds_release_their_threads_and_memory(self):
         def threads():
-            return len(os.listdir("/proc/self/task"))
+            # the world's own workers only: libraries start threads of their own (TBB, under
+            # Embree, starts workers when a device is released, as many as the machine has cores)
+            names = []
+            for task in os.listdir("/proc/self/task"):
+                with open(f"/proc/self/task/{task}/comm") as f:
+                    names.append(f.read().strip())
+            return names.count("choreo-worker")
 
         def rss_mib():
             with open("/proc/self/status") as f:
@@ -149,10 +155,13 @@ class SceneApiTest(TempDirMixin, unittest.TestCase):
         use_a_world()
         gc.collect()
         start_rss = rss_mib()
+        start_all_threads = len(os.listdir("/proc/self/task"))
         for _ in range(500):
             use_a_world()
         gc.collect()
         self.assertEqual(threads(), start_threads)
+        # and the library threads stay a fixed few, not one per world
+        self.assertLessEqual(len(os.listdir("/proc/self/task")), start_all_threads + os.cpu_count())
         # before worlds were released: 500 threads and 9.7 MiB more after 500 worlds
         self.assertLess(rss_mib() - start_rss, 5.0)
 
