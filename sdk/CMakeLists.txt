@@ -7,6 +7,7 @@ set(CHOREO_SDK_HEADERS
   include/choreo/sdk/host.h include/choreo/sdk/ik.h include/choreo/sdk/integrator.h include/choreo/sdk/kinematics.h include/choreo/sdk/manifold.h
   include/choreo/sdk/motion.h
   include/choreo/sdk/motion_filter.h include/choreo/sdk/object.h include/choreo/sdk/params.h
+  include/choreo/sdk/path.h
   include/choreo/sdk/plants.h include/choreo/sdk/walk_generator.h
   include/choreo/sdk/settings.h
   include/choreo/sdk/plugin.h include/choreo/sdk/plugin_abi.h include/choreo/sdk/renderer.h

@@ -103,6 +103,18 @@ int FilterCommand(const Args& args) {
       std::cout << ", residual " << r.residual << " " << r.residual_unit;
     std::cout << (r.converged ? "" : ", not converged") << ")\n";
     for (const auto& [k, v] : r.values) std::cout << "  " << k << " = " << v << "\n";
+    // arrays can be long: their shape here, their values from Python (choreo.filter)
+    for (const sdk::FilterArray& a : r.arrays) {
+      std::cout << "  " << a.name << ": array";
+      for (size_t i = 0; i < a.shape.size(); ++i) std::cout << (i ? " x " : " ") << a.shape[i];
+      std::cout << "\n";
+    }
+    for (const auto& [name, list] : r.intervals) {
+      std::cout << "  " << name << ":";
+      if (list.empty()) std::cout << " none";
+      for (const auto& [first, last] : list) std::cout << " [" << first << ", " << last << "]";
+      std::cout << "\n";
+    }
     if (r.best_so_far) std::cout << "  interrupted: " << out << " holds the best result so far\n";
     std::cout << "wrote " << out << " (" << result.value().frame_count() << " frames)\n";
   }

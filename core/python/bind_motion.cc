@@ -211,6 +211,17 @@ py::dict ReportDict(const sdk::FilterReport& r) {
   py::dict values;
   for (const auto& [k, v] : r.values) values[py::str(k)] = v;
   d["values"] = values;
+  py::dict arrays;
+  for (const sdk::FilterArray& a : r.arrays) {
+    std::vector<py::ssize_t> shape(a.shape.begin(), a.shape.end());
+    py::array_t<double> arr(shape);
+    std::copy(a.values.begin(), a.values.end(), arr.mutable_data());
+    arrays[py::str(a.name)] = arr;
+  }
+  d["arrays"] = arrays;
+  py::dict intervals;
+  for (const auto& [name, list] : r.intervals) intervals[py::str(name)] = list;
+  d["intervals"] = intervals;
   return d;
 }
 

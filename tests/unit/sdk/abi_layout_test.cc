@@ -170,6 +170,7 @@ std::string ActualLayout() {
   SIZE(Motion);
   SIZE(MotionAnnotation);
   SIZE(FilterReport);
+  SIZE(FilterArray);
   // ---- virtual-function order of every interface ----
   VSLOT(Object, Layout);
   VSLOT(Object, InitState);
@@ -290,6 +291,10 @@ const char* ExpectedLayout(unsigned version) {
     case 4:
       return
 #include "abi_layout_v4.inc"
+          ;
+    case 5:
+      return
+#include "abi_layout_v5.inc"
           ;
     default:
       return nullptr;

@@ -11,6 +11,14 @@
 
 namespace choreo::sdk {
 
+/// A named array of a report: row-major `values` of `shape` (the fitted path's control points,
+/// figures per plant). Python gets a numpy array.
+struct FilterArray {
+  std::string name;
+  std::vector<size_t> shape;
+  std::vector<double> values;
+};
+
 /// What a filter says about its run; Python gets it as a dict, the CLI prints it.
 struct FilterReport {
   int iterations = 0;         ///< iterations (or passes) taken
@@ -22,6 +30,9 @@ struct FilterReport {
   bool best_so_far = false;
   std::string summary;  ///< one line for people ("12 plants fixed, max slip 0.4 mm")
   std::vector<std::pair<std::string, double>> values;  ///< further named figures
+  std::vector<FilterArray> arrays;                     ///< further named arrays
+  /// Frames or items as index intervals (inclusive), by name: the plants, an extrapolated range.
+  std::vector<std::pair<std::string, std::vector<std::pair<int, int>>>> intervals;
 };
 
 /// The host's side of one Apply call.

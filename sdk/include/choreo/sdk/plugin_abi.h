@@ -18,7 +18,7 @@ extern "C" {
 
 /** Bumped on any incompatible change of this header or of the C++ interfaces in sdk/. */
 #ifndef CHOREO_ABI_VERSION
-#define CHOREO_ABI_VERSION 4u
+#define CHOREO_ABI_VERSION 5u
 #endif
 
 /* Build tag bits: what must agree between host and plugin for C++ objects to cross. */
