@@ -28,6 +28,7 @@ add_library(choreo_sdk SHARED src/sdk.cc
   src/ik.cc                   # damped least-squares and two-bone inverse kinematics
   src/kinematics.cc           # double instantiations of kinematics.h
   src/motion.cc               # sdk::Motion: operations, annotation files, ReadMotion/WriteMotion
+  src/path.cc                 # motion path editing: curves, fit, drag, Eq. 1, plant targets
   src/plants.cc               # foot-plant detection and ground/flight stages
   src/walk_generator.cc       # procedural walks with exact plants (digest 003 §8)
   ${CHOREO_SDK_HEADERS})

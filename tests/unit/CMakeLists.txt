@@ -52,6 +52,7 @@ add_executable(choreo_unit_tests
   sdk/kinematics_test.cc
   sdk/manifold_test.cc
   sdk/params_test.cc
+  sdk/path_test.cc
   sdk/plants_test.cc
   sdk/settings_test.cc
   sdk/walk_generator_test.cc)

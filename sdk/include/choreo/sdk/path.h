@@ -101,10 +101,10 @@ class CHOREO_SDK_API ArcLength {
 
 /// How FitPath abstracts a path from samples (digest §2.3; its defaults).
 struct PathFitOptions {
-  int control_points = 6;     ///< n_c ≥ 4
-  double smoothing = 0.2;     ///< s: σ of the Gaussian smoothing the samples for u only
-  double ridge = 1e-6;        ///< μ = ridge·trace(BᵀB)/n_c on the second differences
-  double min_travel = 0.2;    ///< m: less smoothed travel than this is an error (A15)
+  int control_points = 6;   ///< n_c ≥ 4
+  double smoothing = 0.2;   ///< s: σ of the Gaussian smoothing the samples for u only
+  double ridge = 1e-6;      ///< μ = ridge·trace(BᵀB)/n_c on the second differences
+  double min_travel = 0.2;  ///< m: less smoothed travel than this is an error (A15)
 };
 
 /// A fitted path and the timing that goes with it.
@@ -155,7 +155,7 @@ struct PathFrames {
 };
 
 /// Eq. 1 at one frame: A = T(p)·Rz(θ − θ0)·T(−p0), acting on the world (z is untouched).
-struct PathTransform {
+struct CHOREO_SDK_API PathTransform {
   Eigen::Vector2d from = Eigen::Vector2d::Zero();  ///< p0_i
   Eigen::Vector2d to = Eigen::Vector2d::Zero();    ///< p_i
   double turn = 0.0;                               ///< θ_i − θ0_i, rad (0 without rotate)
@@ -205,7 +205,8 @@ class CHOREO_SDK_API PathWarper {
   Result<PathWarpResult> Apply(const Path& path, const PathWarpOptions& options = {}) const;
 
  private:
-  PathWarper(Motion motion, ArcLength initial) : motion_(std::move(motion)), initial_(std::move(initial)) {}
+  PathWarper(Motion motion, ArcLength initial)
+      : motion_(std::move(motion)), initial_(std::move(initial)) {}
   Status Tabulate();
 
   Motion motion_;
@@ -221,10 +222,10 @@ class CHOREO_SDK_API PathWarper {
 
 /// One constrained point over one interval: a heel or toe of a plant.
 struct PlantConstraint {
-  PlantPoint point;    ///< the body-fixed point
-  int first = 0;       ///< frames, inclusive
+  PlantPoint point;  ///< the body-fixed point
+  int first = 0;     ///< frames, inclusive
   int last = 0;
-  int plant = 0;       ///< which plant it belongs to: its points share one instant t*
+  int plant = 0;          ///< which plant it belongs to: its points share one instant t*
   bool absolute = false;  ///< held at its world position whatever the edit (A14)
 };
 
