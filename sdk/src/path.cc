@@ -193,9 +193,9 @@ double HeadingOf(const Eigen::Quaterniond& rotation, const Vector3d& forward) {
 
 }  // namespace
 
-// ---- Path ----
+// ---- PathCurve ----
 
-Result<Path> Path::BSpline(std::vector<Vector2d> control_points) {
+Result<PathCurve> PathCurve::BSpline(std::vector<Vector2d> control_points) {
   if (control_points.size() < 4) {
     return Status::Error("path: a cubic B-spline needs at least 4 control points, got " +
                          std::to_string(control_points.size()) +
@@ -207,18 +207,18 @@ Result<Path> Path::BSpline(std::vector<Vector2d> control_points) {
                            Point2(control_points[i]) + "; every coordinate must be finite");
     }
   }
-  Path p;
+  PathCurve p;
   p.kind_ = Kind::kBSpline;
   p.points_ = std::move(control_points);
   return p;
 }
 
-Result<Path> Path::Polyline(std::vector<Vector2d> vertices) {
+Result<PathCurve> PathCurve::Polyline(std::vector<Vector2d> vertices) {
   if (vertices.size() < 2) {
     return Status::Error("path: a polyline needs at least 2 vertices, got " +
                          std::to_string(vertices.size()));
   }
-  Path p;
+  PathCurve p;
   p.kind_ = Kind::kPolyline;
   p.lengths_.assign(1, 0.0);
   for (size_t i = 0; i < vertices.size(); ++i) {
@@ -239,9 +239,12 @@ Result<Path> Path::Polyline(std::vector<Vector2d> vertices) {
   return p;
 }
 
-Result<Path> Path::Line(const Vector2d& from, const Vector2d& to) { return Polyline({from, to}); }
+Result<PathCurve> PathCurve::Line(const Vector2d& from, const Vector2d& to) {
+  return Polyline({from, to});
+}
 
-Result<Path> Path::Arc(const Vector2d& start, double heading, double radius, double sweep) {
+Result<PathCurve> PathCurve::Arc(const Vector2d& start, double heading, double radius,
+                                 double sweep) {
   if (!Finite(start) || !std::isfinite(heading)) {
     return Status::Error("path: an arc's start " + Point2(start) + " and heading " + Num(heading) +
                          " must be finite");
@@ -254,7 +257,7 @@ Result<Path> Path::Arc(const Vector2d& start, double heading, double radius, dou
     return Status::Error("path: an arc's sweep is " + Num(sweep) +
                          " rad; it must be nonzero and finite (> 0 turns left, < 0 right)");
   }
-  Path p;
+  PathCurve p;
   p.kind_ = Kind::kArc;
   const double side = sweep > 0 ? 1.0 : -1.0;
   // the centre lies on the side the arc turns to
@@ -265,7 +268,7 @@ Result<Path> Path::Arc(const Vector2d& start, double heading, double radius, dou
   return p;
 }
 
-std::string_view Path::KindName() const {
+std::string_view PathCurve::KindName() const {
   switch (kind_) {
     case Kind::kBSpline:
       return "bspline";
@@ -277,7 +280,7 @@ std::string_view Path::KindName() const {
   return "?";
 }
 
-double Path::Domain() const {
+double PathCurve::Domain() const {
   switch (kind_) {
     case Kind::kBSpline:
       return static_cast<double>(points_.size()) - 3.0;
@@ -289,7 +292,7 @@ double Path::Domain() const {
   return 0.0;
 }
 
-Vector2d Path::Point(double u) const {
+Vector2d PathCurve::Point(double u) const {
   u = std::clamp(u, 0.0, Domain());
   switch (kind_) {
     case Kind::kBSpline: {
@@ -316,7 +319,7 @@ Vector2d Path::Point(double u) const {
   return Vector2d::Zero();
 }
 
-Vector2d Path::Derivative(double u) const {
+Vector2d PathCurve::Derivative(double u) const {
   u = std::clamp(u, 0.0, Domain());
   switch (kind_) {
     case Kind::kBSpline: {
@@ -342,7 +345,7 @@ Vector2d Path::Derivative(double u) const {
   return Vector2d::Zero();
 }
 
-std::vector<double> Path::Basis(double u) const {
+std::vector<double> PathCurve::Basis(double u) const {
   std::vector<double> w(points_.size(), 0.0);
   u = std::clamp(u, 0.0, Domain());
   if (kind_ == Kind::kBSpline) {
@@ -361,7 +364,8 @@ std::vector<double> Path::Basis(double u) const {
   return w;
 }
 
-Result<Path> Path::Transformed(const Eigen::Matrix2d& linear, const Vector2d& translation) const {
+Result<PathCurve> PathCurve::Transformed(const Eigen::Matrix2d& linear,
+                                         const Vector2d& translation) const {
   if (!linear.allFinite() || !Finite(translation)) {
     return Status::Error("path: a transform must be finite");
   }
@@ -385,7 +389,7 @@ Result<Path> Path::Transformed(const Eigen::Matrix2d& linear, const Vector2d& tr
   return kind_ == Kind::kBSpline ? BSpline(std::move(moved)) : Polyline(std::move(moved));
 }
 
-Result<Path> Path::WithControlPoints(std::vector<Vector2d> points) const {
+Result<PathCurve> PathCurve::WithControlPoints(std::vector<Vector2d> points) const {
   if (kind_ == Kind::kArc) {
     return Status::Error("path: an arc has no control points to set");
   }
@@ -407,7 +411,7 @@ constexpr std::array<double, 5> kGaussWeights = {0.11846344252809454, 0.23931433
                                                  0.28444444444444444, 0.23931433524968324,
                                                  0.11846344252809454};
 
-double Integrate(const Path& path, double a, double b) {
+double Integrate(const PathCurve& path, double a, double b) {
   double sum = 0.0;
   for (size_t k = 0; k < kGaussNodes.size(); ++k) {
     sum += kGaussWeights[k] * path.Derivative(a + (b - a) * kGaussNodes[k]).norm();
@@ -415,13 +419,13 @@ double Integrate(const Path& path, double a, double b) {
   return sum * (b - a);
 }
 
-int Pieces(const Path& path) {
+int Pieces(const PathCurve& path) {
   switch (path.kind()) {
-    case Path::Kind::kBSpline:
+    case PathCurve::Kind::kBSpline:
       return static_cast<int>(path.control_points().size()) - 3;
-    case Path::Kind::kPolyline:
+    case PathCurve::Kind::kPolyline:
       return static_cast<int>(path.control_points().size()) - 1;
-    case Path::Kind::kArc:
+    case PathCurve::Kind::kArc:
       return std::max(1, static_cast<int>(std::ceil(std::abs(path.arc_sweep()) / (kPi / 2))));
   }
   return 1;
@@ -429,7 +433,7 @@ int Pieces(const Path& path) {
 
 }  // namespace
 
-ArcLength::ArcLength(Path path, int subintervals) : path_(std::move(path)) {
+ArcLength::ArcLength(PathCurve path, int subintervals) : path_(std::move(path)) {
   const int n = std::max(1, subintervals) * Pieces(path_);
   const double U = path_.Domain();
   table_u_.resize(static_cast<size_t>(n) + 1);
@@ -574,12 +578,12 @@ Result<PathFit> FitPath(const std::vector<Vector2d>& samples, double fps,
   }
   std::vector<Vector2d> points(static_cast<size_t>(nc));
   for (int j = 0; j < nc; ++j) points[static_cast<size_t>(j)] = c.row(j).transpose();
-  fit.path = Path::BSpline(std::move(points)).value();
+  fit.path = PathCurve::BSpline(std::move(points)).value();
   return fit;
 }
 
-Result<Path> DragPath(const Path& path, const std::vector<PathPin>& pins) {
-  if (path.kind() == Path::Kind::kArc) {
+Result<PathCurve> DragPath(const PathCurve& path, const std::vector<PathPin>& pins) {
+  if (path.kind() == PathCurve::Kind::kArc) {
     return Status::Error(
         "path drag: an arc has no control points; fit a B-spline to it or give "
         "a polyline");
@@ -628,7 +632,7 @@ namespace {
 
 // headings along the frames: the horizontal tangent's angle, held where the tangent vanishes,
 // unwrapped against the previous frame; cusps where it jumps by more than 45°
-void Headings(const Path& path, PathFrames& frames, const std::vector<Vector2d>& tangents) {
+void Headings(const PathCurve& path, PathFrames& frames, const std::vector<Vector2d>& tangents) {
   const size_t n = tangents.size();
   frames.heading.assign(n, 0.0);
   frames.cusps.clear();
@@ -685,7 +689,7 @@ Result<PathWarper> PathWarper::Fit(Motion motion, const PathFitOptions& options)
   return warper;
 }
 
-Result<PathWarper> PathWarper::WithPath(Motion motion, Path initial) {
+Result<PathWarper> PathWarper::WithPath(Motion motion, PathCurve initial) {
   const Status ok = CheckRoot(motion);
   if (!ok.ok()) return ok;
   PathWarper warper(std::move(motion), ArcLength(std::move(initial)));
@@ -704,7 +708,7 @@ Result<PathWarper> PathWarper::WithPath(Motion motion, Path initial) {
 Status PathWarper::Tabulate() {
   const CharacterModel& model = *motion_.model;
   const size_t n = motion_.frame_count();
-  const Path& path = initial_.path();
+  const PathCurve& path = initial_.path();
   forward_ = FacingAxis(model);
   frames0_.point.resize(n);
   std::vector<Vector2d> tangents(n);
@@ -730,7 +734,7 @@ Status PathWarper::Tabulate() {
   return Status::Ok();
 }
 
-Result<PathFrames> PathWarper::Frames(const Path& path, const PathWarpOptions& options) const {
+Result<PathFrames> PathWarper::Frames(const PathCurve& path, const PathWarpOptions& options) const {
   if (!std::isfinite(options.s_off)) {
     return Status::Error("path warp: s_off is " + Num(options.s_off) + " m; it must be finite");
   }
@@ -808,7 +812,8 @@ Result<PathFrames> PathWarper::Frames(const Path& path, const PathWarpOptions& o
   return frames;
 }
 
-Result<PathWarpResult> PathWarper::Apply(const Path& path, const PathWarpOptions& options) const {
+Result<PathWarpResult> PathWarper::Apply(const PathCurve& path,
+                                         const PathWarpOptions& options) const {
   auto frames = Frames(path, options);
   if (!frames.ok()) return frames.status();
   PathWarpResult result;

@@ -43,7 +43,8 @@ PathWarper Fitted(const Motion& motion, const PathFitOptions& options = {}) {
   return std::move(w.value());
 }
 
-PathWarpResult Warp(const PathWarper& warper, const Path& path, const PathWarpOptions& options) {
+PathWarpResult Warp(const PathWarper& warper, const PathCurve& path,
+                    const PathWarpOptions& options) {
   Result<PathWarpResult> r = warper.Apply(path, options);
   EXPECT_TRUE(r.ok()) << r.status().message();
   return std::move(r.value());
@@ -188,7 +189,7 @@ TEST_P(PathDigest, Test03RigidEditMovesEveryPointRigidly) {
     // on a path on the floor (A1), so the horizontal part is what moves the motion
     const Eigen::Matrix2d rot = Eigen::Rotation2Dd(phi * kDeg).toRotationMatrix();
     const Vector2d shift(2.5, 1.3);
-    const Path moved = warper.initial_path().Transformed(rot, shift).value();
+    const PathCurve moved = warper.initial_path().Transformed(rot, shift).value();
     for (bool arc : {false, true}) {
       const PathWarpResult r = Warp(warper, moved, arc ? ArcLengthMode() : PathWarpOptions{});
       const auto w2 = WorldPoints(r.motion);
@@ -211,7 +212,7 @@ TEST_P(PathDigest, Test03RigidEditMovesEveryPointRigidly) {
     const Vector3d t = Eigen::AngleAxisd(20 * kDeg, Vector3d::UnitX()) * Vector3d(c.x(), c.y(), 0);
     tilted.emplace_back(t.x(), t.y());
   }
-  const PathWarpResult r = Warp(warper, Path::BSpline(tilted).value(), {});
+  const PathWarpResult r = Warp(warper, PathCurve::BSpline(tilted).value(), {});
   const auto a = RootPoses(m), b = RootPoses(r.motion);
   const int up = 2;  // the pelvis axis nearest the world's vertical at frame 0
   int axis = 0;
@@ -236,7 +237,7 @@ TEST_P(PathDigest, Test04DetailIsKeptRelativeToAnyNewPath) {
   std::normal_distribution<double> noise(0.0, 0.5);
   std::vector<Vector2d> points = warper.initial_path().control_points();
   for (Vector2d& p : points) p += Vector2d(noise(rng), noise(rng));
-  const Path edited = Path::BSpline(points).value();
+  const PathCurve edited = PathCurve::BSpline(points).value();
   const auto a = RootPoses(m);
   for (bool arc : {false, true}) {
     SCOPED_TRACE(arc ? "arc length" : "time");
@@ -267,7 +268,7 @@ TEST_P(PathDigest, Test05WithoutRotationItIsADisplacementMap) {
   points[4] += Vector2d(-0.5, 0.6);
   PathWarpOptions options;
   options.rotate = false;
-  const PathWarpResult r = Warp(warper, Path::BSpline(points).value(), options);
+  const PathWarpResult r = Warp(warper, PathCurve::BSpline(points).value(), options);
   const int root_nq = m.model->q_index[1];
   double err = 0;
   for (size_t i = 0; i < m.frame_count(); ++i) {
@@ -291,7 +292,7 @@ TEST_P(PathDigest, Test06StraightWalkOntoACircle) {
   const Vector2d start = warper.initial_frames().point[0];
   for (double radius : {2.0, 5.0}) {
     SCOPED_TRACE("R = " + std::to_string(radius));
-    const Path circle = Path::Arc(start, theta0, radius, 2 * kPi).value();
+    const PathCurve circle = PathCurve::Arc(start, theta0, radius, 2 * kPi).value();
     const Vector2d centre = start + radius * Vector2d(-std::sin(theta0), std::cos(theta0));
     for (auto method : {PathWarpOptions::ArcLengthMethod::kExact,
                         PathWarpOptions::ArcLengthMethod::kPaperEuler}) {
@@ -337,7 +338,7 @@ TEST_P(PathDigest, Test07TimeModeScalesSpeedArcLengthModeKeepsIt) {
         .Transformed(k * Eigen::Matrix2d::Identity(), p00 - k * p00)
         .value();
   };
-  const Path big = scaled(1.5);
+  const PathCurve big = scaled(1.5);
   const ArcLength s(big);
   const size_t n = m.frame_count();
   {
@@ -364,7 +365,7 @@ TEST_P(PathDigest, Test07TimeModeScalesSpeedArcLengthModeKeepsIt) {
     EXPECT_NEAR(s.At(r.frames.u[n - 1]) / s.Total(), 2.0 / 3.0, 1e-6);
   }
   // shrunk to 0.7 the path ends before the motion does: the rest runs on along the end tangent
-  const Path small = scaled(0.7);
+  const PathCurve small = scaled(0.7);
   const PathWarpResult r = Warp(warper, small, ArcLengthMode());
   ASSERT_EQ(r.frames.extrapolated.size(), 1u);
   const auto [first, last] = r.frames.extrapolated[0];
@@ -391,7 +392,7 @@ TEST_P(PathDigest, Test08SlidingAlongAUserPath) {
   const Vector2d from = a.front().p.head<2>();
   const Vector2d dir = (a.back().p.head<2>() - from).normalized();
   const double length = (a.back().p.head<2>() - from).norm();
-  const Path line = Path::Line(from, from + length * dir).value();
+  const PathCurve line = PathCurve::Line(from, from + length * dir).value();
   const PathWarper warper = PathWarper::WithPath(m, line).value();
   const PathWarpResult r = Warp(warper, line, ArcLengthMode(0.5));
   EXPECT_FALSE(r.frames.extrapolated.empty());  // the last 0.5 m run past the line's end
@@ -487,7 +488,8 @@ TEST_P(PathDigest, Test09FitQuality) {
         EXPECT_LE((warper.initial_path().Point(u) - sum / weight).norm(), 0.05) << "end " << end;
       }
     }
-    EXPECT_EQ(warper.initial_path().kind(), Path::Kind::kBSpline);  // cubic: C² by construction
+    EXPECT_EQ(warper.initial_path().kind(),
+              PathCurve::Kind::kBSpline);  // cubic: C² by construction
   }
   // the circle walk (R = 3 m): the path keeps its radius within 2%
   const Walk circle = GenerateWalk(WalkVariant::kCircle, o).value();
@@ -524,7 +526,7 @@ TEST_P(PathDigest, Test10NoTangentSpinAtAStop) {
           .value()
           .control_points();
   points[3] += Vector2d(0.6, -0.4);
-  const PathWarpResult r = Warp(warper, Path::BSpline(points).value(), {});
+  const PathWarpResult r = Warp(warper, PathCurve::BSpline(points).value(), {});
   const Vector3d axis = HorizontalAxis(m);
   const auto b = RootPoses(r.motion);
   double lo = 1e9, hi = -1e9;
@@ -580,9 +582,9 @@ TEST_P(PathDigest, Test11SidewaysAndBackwardStaySo) {
     EXPECT_LE(per_frame, 10 * kDeg);
     EXPECT_LE(per_cycle, 3 * kDeg);
     // onto a circle of 3 m: facing against the velocity, each averaged over a cycle, stays so
-    const Path circle = Path::Arc(warper.initial_frames().point[0],
-                                  warper.initial_frames().heading[0], 3.0, 2 * kPi)
-                            .value();
+    const PathCurve circle = PathCurve::Arc(warper.initial_frames().point[0],
+                                            warper.initial_frames().heading[0], 3.0, 2 * kPi)
+                                 .value();
     const PathWarpResult r = Warp(warper, circle, ArcLengthMode());
     const auto b = RootPoses(r.motion);
     // the facing is the pelvis' heading plus the fixed offset the fit measured at frame 0
@@ -615,9 +617,9 @@ TEST_P(PathDigest, Test12PlantTargetsMoveRigidlyWithTheirInstant) {
   for (const PlantConstraint& c : constraints.value()) plants = std::max(plants, c.plant + 1);
   EXPECT_EQ(plants, static_cast<int>(walk.footprints.size()));
   const PathWarper warper = Fitted(m);
-  const Path circle =
-      Path::Arc(warper.initial_frames().point[0], warper.initial_frames().heading[0], 3.0, 2 * kPi)
-          .value();
+  const PathCurve circle = PathCurve::Arc(warper.initial_frames().point[0],
+                                          warper.initial_frames().heading[0], 3.0, 2 * kPi)
+                               .value();
   const PathWarpResult r = Warp(warper, circle, ArcLengthMode());
   const PathWarpResult same = Warp(warper, warper.initial_path(), {});
   Kinematics<double> kin;
@@ -674,13 +676,13 @@ TEST_P(PathDigest, Test12PlantTargetsMoveRigidlyWithTheirInstant) {
 // ---- 15. direct-manipulation drag ----
 TEST_P(PathDigest, Test15DragIsTheMinimumNormChange) {
   const Motion m = MakeWalk(WalkVariant::kForward, fps());
-  const Path path = Fitted(m).initial_path();
+  const PathCurve path = Fitted(m).initial_path();
   const std::vector<std::vector<PathPin>> cases = {
       {{1.3, {0.4, -2.0}}},
       {{0.2, {0.1, 0.3}}, {1.7, {-0.5, -3.0}}, {2.9, {0.3, -6.5}}},
   };
   for (const auto& pins : cases) {
-    const Path dragged = DragPath(path, pins).value();
+    const PathCurve dragged = DragPath(path, pins).value();
     const int nc = static_cast<int>(path.control_points().size());
     Eigen::MatrixXd B(pins.size(), nc), dg(pins.size(), 2);
     for (size_t k = 0; k < pins.size(); ++k) {
@@ -706,16 +708,17 @@ INSTANTIATE_TEST_SUITE_P(Rates, PathDigest, ::testing::Values(30.0, 120.0), [](c
 
 // ---- curves ----
 
-TEST(Path, CurvesEvaluateAsTheirDefinitions) {
+TEST(PathCurve, CurvesEvaluateAsTheirDefinitions) {
   // a B-spline with collinear, evenly spaced control points is the straight line at uniform
   // speed inside; it starts and ends at its end control points
-  const Path line = Path::BSpline({{0, 0}, {1, 0}, {2, 0}, {3, 0}, {4, 0}, {5, 0}}).value();
+  const PathCurve line =
+      PathCurve::BSpline({{0, 0}, {1, 0}, {2, 0}, {3, 0}, {4, 0}, {5, 0}}).value();
   EXPECT_EQ(line.Domain(), 3.0);
   EXPECT_LE((line.Point(0) - Vector2d(0, 0)).norm(), 1e-15);
   EXPECT_LE((line.Point(3) - Vector2d(5, 0)).norm(), 1e-15);
   // derivatives against central differences
   std::vector<Vector2d> wiggly = {{0, 0}, {1, 2}, {3, -1}, {4, 4}, {6, 0}, {7, 3}, {9, 1}};
-  const Path p = Path::BSpline(wiggly).value();
+  const PathCurve p = PathCurve::BSpline(wiggly).value();
   for (double u = 0.05; u < p.Domain(); u += 0.37) {
     const Vector2d fd = (p.Point(u + 1e-6) - p.Point(u - 1e-6)) / 2e-6;
     EXPECT_LE((p.Derivative(u) - fd).norm(), 1e-7) << "u = " << u;
@@ -724,15 +727,16 @@ TEST(Path, CurvesEvaluateAsTheirDefinitions) {
     EXPECT_NEAR(sum, 1.0, 1e-14);  // partition of unity
   }
   // an arc of radius 2 turning left a quarter turn from the origin heading +x ends at (2, 2)
-  const Path arc = Path::Arc({0, 0}, 0.0, 2.0, kPi / 2).value();
+  const PathCurve arc = PathCurve::Arc({0, 0}, 0.0, 2.0, kPi / 2).value();
   EXPECT_NEAR(arc.Domain(), kPi, 1e-15);
   EXPECT_LE((arc.Point(arc.Domain()) - Vector2d(2, 2)).norm(), 1e-14);
   EXPECT_LE((arc.Derivative(0) - Vector2d(1, 0)).norm(), 1e-15);
-  const Path right = Path::Arc({0, 0}, 0.0, 2.0, -kPi / 2).value();
+  const PathCurve right = PathCurve::Arc({0, 0}, 0.0, 2.0, -kPi / 2).value();
   EXPECT_LE((right.Point(right.Domain()) - Vector2d(2, -2)).norm(), 1e-14);
   // arc length: exact on a circle and on a polyline; a B-spline's against a fine sum
-  EXPECT_NEAR(ArcLength(Path::Arc({1, 1}, 0.3, 5.0, 2 * kPi).value()).Total(), 10 * kPi, 1e-12);
-  const ArcLength poly(Path::Polyline({{0, 0}, {3, 4}, {3, 10}}).value());
+  EXPECT_NEAR(ArcLength(PathCurve::Arc({1, 1}, 0.3, 5.0, 2 * kPi).value()).Total(), 10 * kPi,
+              1e-12);
+  const ArcLength poly(PathCurve::Polyline({{0, 0}, {3, 4}, {3, 10}}).value());
   EXPECT_NEAR(poly.Total(), 11.0, 1e-13);
   EXPECT_NEAR(poly.Invert(7.5), 7.5, 1e-12);
   const ArcLength s(p);
@@ -747,19 +751,20 @@ TEST(Path, CurvesEvaluateAsTheirDefinitions) {
   }
 }
 
-TEST(Path, BadCurvesAreRefusedWithTheReason) {
-  EXPECT_THAT(Path::BSpline({{0, 0}, {1, 0}, {2, 0}}).status().message(),
+TEST(PathCurve, BadCurvesAreRefusedWithTheReason) {
+  EXPECT_THAT(PathCurve::BSpline({{0, 0}, {1, 0}, {2, 0}}).status().message(),
               HasSubstr("at least 4 control points, got 3"));
-  EXPECT_THAT(Path::Polyline({{0, 0}, {0, 0}}).status().message(), HasSubstr("must have a length"));
-  EXPECT_THAT(Path::Arc({0, 0}, 0, -1, 1).status().message(), HasSubstr("radius is -1"));
-  EXPECT_THAT(Path::BSpline({{0, 0}, {1, NAN}, {2, 0}, {3, 0}}).status().message(),
+  EXPECT_THAT(PathCurve::Polyline({{0, 0}, {0, 0}}).status().message(),
+              HasSubstr("must have a length"));
+  EXPECT_THAT(PathCurve::Arc({0, 0}, 0, -1, 1).status().message(), HasSubstr("radius is -1"));
+  EXPECT_THAT(PathCurve::BSpline({{0, 0}, {1, NAN}, {2, 0}, {3, 0}}).status().message(),
               HasSubstr("control point 1"));
-  const Path arc = Path::Arc({0, 0}, 0, 1, 1).value();
+  const PathCurve arc = PathCurve::Arc({0, 0}, 0, 1, 1).value();
   Eigen::Matrix2d stretch;
   stretch << 2, 0, 0, 1;
   EXPECT_THAT(arc.Transformed(stretch, {0, 0}).status().message(), HasSubstr("unevenly"));
   EXPECT_THAT(DragPath(arc, {{0.5, {1, 1}}}).status().message(), HasSubstr("no control points"));
-  const Path p = Path::BSpline({{0, 0}, {1, 0}, {2, 0}, {3, 0}}).value();
+  const PathCurve p = PathCurve::BSpline({{0, 0}, {1, 0}, {2, 0}, {3, 0}}).value();
   EXPECT_THAT(DragPath(p, {{0.5, {1, 1}}, {0.5, {2, 1}}}).status().message(),
               HasSubstr("not independent"));
   EXPECT_THAT(DragPath(p, {{1.5, {1, 1}}}).status().message(), HasSubstr("must lie in [0, 1]"));
@@ -789,7 +794,7 @@ TEST(PathWarper, AFoldedPathIsReportedAsCusps) {
   const Vector2d a = warper.initial_frames().point.front();
   const Vector2d b = warper.initial_frames().point.back();
   // out and straight back: the heading turns by 180° in one frame at the fold
-  const Path folded = Path::Polyline({a, b, a}).value();
+  const PathCurve folded = PathCurve::Polyline({a, b, a}).value();
   const PathWarpResult r = Warp(warper, folded, ArcLengthMode());
   ASSERT_EQ(r.frames.cusps.size(), 1u);
   for (size_t i = 0; i < m.frame_count(); ++i) ASSERT_TRUE(r.motion.FrameVector(i).allFinite());
@@ -807,7 +812,7 @@ TEST(PathWarper, EulerRootsTurnAsQuaternionRootsDo) {
   const PathWarper we = Fitted(euler), wq = Fitted(quat);
   std::vector<Vector2d> points = we.initial_path().control_points();
   points[3] += Vector2d(1.5, 0.5);
-  const Path edited = Path::BSpline(points).value();
+  const PathCurve edited = PathCurve::BSpline(points).value();
   const PathWarpResult a = Warp(we, edited, ArcLengthMode()), b = Warp(wq, edited, ArcLengthMode());
   const auto pa = WorldPoints(a.motion), pb = WorldPoints(b.motion);
   double err = 0, jump = 0;
@@ -867,7 +872,7 @@ TEST(PathWarperCapture, IdentityRigidAndCircleOnTheCmuWalk) {
   {  // 6. onto a circle of 3 m, arc-length mode
     const double theta0 = warper.initial_frames().heading[0];
     const Vector2d start = warper.initial_frames().point[0];
-    const Path circle = Path::Arc(start, theta0, 3.0, 2 * kPi).value();
+    const PathCurve circle = PathCurve::Arc(start, theta0, 3.0, 2 * kPi).value();
     const Vector2d centre = start + 3.0 * Vector2d(-std::sin(theta0), std::cos(theta0));
     const PathWarpResult r = Warp(warper, circle, ArcLengthMode());
     const auto b = RootPoses(r.motion);

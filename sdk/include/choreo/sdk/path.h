@@ -25,8 +25,9 @@ namespace choreo::sdk {
 // ---- curves ----
 
 /// A curve in the ground plane with parameter u in [0, Domain()]. Evaluation outside the domain
-/// clamps u. Copies are cheap (a few points).
-class CHOREO_SDK_API Path {
+/// clamps u. Copies are cheap (a few points). (PathCurve, not Path: sdk::Path is the PATH
+/// parameter's spec in params.h; Python calls it choreo.Path.)
+class CHOREO_SDK_API PathCurve {
  public:
   enum class Kind : int {
     kBSpline,   ///< clamped uniform cubic B-spline: knots {0,0,0,0,1,…,U,U,U,U}, U = n − 3
@@ -35,15 +36,15 @@ class CHOREO_SDK_API Path {
   };
 
   /// A cubic B-spline on ≥ 4 control points; it starts at the first and ends at the last (A3).
-  static Result<Path> BSpline(std::vector<Eigen::Vector2d> control_points);
+  static Result<PathCurve> BSpline(std::vector<Eigen::Vector2d> control_points);
   /// Straight segments through ≥ 2 vertices, none of zero length.
-  static Result<Path> Polyline(std::vector<Eigen::Vector2d> vertices);
+  static Result<PathCurve> Polyline(std::vector<Eigen::Vector2d> vertices);
   /// The segment from `from` to `to` (a polyline of one segment).
-  static Result<Path> Line(const Eigen::Vector2d& from, const Eigen::Vector2d& to);
+  static Result<PathCurve> Line(const Eigen::Vector2d& from, const Eigen::Vector2d& to);
   /// The arc that leaves `start` along `heading` (rad) on a circle of `radius` (> 0 m) and turns
   /// through `sweep` rad (> 0 to the left, < 0 to the right; a circle is ±2π).
-  static Result<Path> Arc(const Eigen::Vector2d& start, double heading, double radius,
-                          double sweep);
+  static Result<PathCurve> Arc(const Eigen::Vector2d& start, double heading, double radius,
+                               double sweep);
 
   Kind kind() const { return kind_; }
   /// The "bspline", "polyline" or "arc" of messages and reports.
@@ -61,9 +62,10 @@ class CHOREO_SDK_API Path {
   /// The curve under x ↦ linear·x + translation: control points and vertices mapped (exact, by
   /// affine invariance); an arc only under a similarity (a rotation, reflection and uniform
   /// scale), else an error naming the map.
-  Result<Path> Transformed(const Eigen::Matrix2d& linear, const Eigen::Vector2d& translation) const;
+  Result<PathCurve> Transformed(const Eigen::Matrix2d& linear,
+                                const Eigen::Vector2d& translation) const;
   /// The same curve with new control points (vertices): as many as before.
-  Result<Path> WithControlPoints(std::vector<Eigen::Vector2d> points) const;
+  Result<PathCurve> WithControlPoints(std::vector<Eigen::Vector2d> points) const;
 
   /// Arc: centre, radius, the angle of the start point seen from the centre, and the sweep.
   Eigen::Vector2d arc_center() const { return center_; }
@@ -84,8 +86,8 @@ class CHOREO_SDK_API Path {
 /// Gauss–Legendre on each, inverted by Newton steps with a bisection fallback to 1e-10 m.
 class CHOREO_SDK_API ArcLength {
  public:
-  explicit ArcLength(Path path, int subintervals = 64);
-  const Path& path() const { return path_; }
+  explicit ArcLength(PathCurve path, int subintervals = 64);
+  const PathCurve& path() const { return path_; }
   double Total() const { return table_s_.back(); }
   /// S(u), u clamped to the domain.
   double At(double u) const;
@@ -93,7 +95,7 @@ class CHOREO_SDK_API ArcLength {
   double Invert(double s) const;
 
  private:
-  Path path_;
+  PathCurve path_;
   std::vector<double> table_u_, table_s_;
 };
 
@@ -109,7 +111,7 @@ struct PathFitOptions {
 
 /// A fitted path and the timing that goes with it.
 struct PathFit {
-  Path path;
+  PathCurve path;
   std::vector<double> u;  ///< per sample: u0_i, proportional to the smoothed distance travelled
   double travel = 0.0;    ///< m: the smoothed samples' horizontal length
 };
@@ -129,7 +131,7 @@ struct PathPin {
 /// The minimum-norm change of the control points that puts every pinned curve point on its goal
 /// (digest §3.1: ΔC = Bᵀ(BBᵀ)⁻¹Δg). Errors: an arc (no control points), no pins, pins whose
 /// basis rows are dependent (two pins at one u), a u outside the domain.
-CHOREO_SDK_API Result<Path> DragPath(const Path& path, const std::vector<PathPin>& pins);
+CHOREO_SDK_API Result<PathCurve> DragPath(const PathCurve& path, const std::vector<PathPin>& pins);
 
 /// How a new path is followed (digest §3.2–§3.3).
 struct PathWarpOptions {
@@ -181,10 +183,10 @@ class CHOREO_SDK_API PathWarper {
   static Result<PathWarper> Fit(Motion motion, const PathFitOptions& options = {});
   /// A path the user gives as the initial one, timed by the mean speed: frame i at the fraction
   /// i / (N − 1) of its arc length (digest test 8).
-  static Result<PathWarper> WithPath(Motion motion, Path initial);
+  static Result<PathWarper> WithPath(Motion motion, PathCurve initial);
 
   const Motion& motion() const { return motion_; }
-  const Path& initial_path() const { return initial_.path(); }
+  const PathCurve& initial_path() const { return initial_.path(); }
   const PathFrames& initial_frames() const { return frames0_; }
   /// σ_i: arc length along the initial path from frame 0, m.
   const std::vector<double>& progress() const { return sigma_; }
@@ -199,10 +201,10 @@ class CHOREO_SDK_API PathWarper {
   /// The new path's frames along this motion (recipe step 3): time mode maps u0 onto the new
   /// domain linearly; arc-length mode solves S(u_i) = s_off + σ_i (exactly or by the paper's
   /// Euler steps). Never NaN: frames off either end are extrapolated and reported.
-  Result<PathFrames> Frames(const Path& path, const PathWarpOptions& options = {}) const;
+  Result<PathFrames> Frames(const PathCurve& path, const PathWarpOptions& options = {}) const;
   /// Recipe steps 3–4: the frames, A_i and the motion with its root moved by A_i (Eq. 1); joint
   /// coordinates are copied bit for bit, annotations kept.
-  Result<PathWarpResult> Apply(const Path& path, const PathWarpOptions& options = {}) const;
+  Result<PathWarpResult> Apply(const PathCurve& path, const PathWarpOptions& options = {}) const;
 
  private:
   PathWarper(Motion motion, ArcLength initial)
