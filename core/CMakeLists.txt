@@ -47,7 +47,7 @@ target_include_directories(choreo_conformance PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
 target_link_libraries(choreo_conformance PUBLIC choreo::core PRIVATE choreo_flags)
 
 # the Python bindings: one extension module, imported by /usr/bin/python3 and by the host app
-pybind11_add_module(choreo_python MODULE python/bindings.cc python/bind_motion.cc
+pybind11_add_module(choreo_python MODULE python/bindings.cc python/bind_motion.cc python/bind_path.cc
   python/bind_motion.h)
 target_link_libraries(choreo_python PRIVATE choreo::core choreo_flags)
 set_target_properties(choreo_python PROPERTIES OUTPUT_NAME _choreo

@@ -12,6 +12,8 @@ namespace choreo::python {
 
 /// Adds _choreo.Model, _choreo.Motion, read_motion and builtin_model to `m` (after SceneError).
 void BindMotion(pybind11::module_& m);
+/// Adds _choreo.Path (sdk::PathCurve) and PathError to `m` (bind_path.cc).
+void BindPath(pybind11::module_& m);
 /// A MOTION parameter value when `h` is a choreo.Motion (a copy of it), else nothing.
 std::optional<sdk::Value> MotionValue(const pybind11::handle& h);
 /// A filter's report as a dict.

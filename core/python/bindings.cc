@@ -51,6 +51,8 @@ choreo::sdk::Value ToValue(const py::handle& h, const std::string& key) {
   if (py::isinstance<py::float_>(h)) return Value{h.cast<double>()};
   if (py::isinstance<py::str>(h)) return Value{h.cast<std::string>()};
   if (auto motion = choreo::python::MotionValue(h)) return *motion;
+  // objects that stand for a parameter value of their own (choreo.Path: a tagged curve)
+  if (py::hasattr(h, "_choreo_value")) return ToValue(h.attr("_choreo_value")(), key);
   if (py::hasattr(h, "_choreo_ref")) {
     auto ref = h.attr("_choreo_ref").cast<std::tuple<uint32_t, uint32_t, std::string>>();
     return Value{choreo::sdk::ObjectRef{std::get<0>(ref), std::get<1>(ref), std::get<2>(ref)}};
@@ -215,6 +217,7 @@ PYBIND11_MODULE(_choreo, m) {
   m.doc() = "Choreo's kernel bindings; use the `choreo` package.";
   py::register_exception<SceneError>(m, "SceneError");
   choreo::python::BindMotion(m);
+  choreo::python::BindPath(m);
 
   py::class_<PyWorld>(m, "_World")
       .def(py::init<double, std::vector<double>, int, uint64_t, bool, std::string, int>())

@@ -522,6 +522,23 @@ sdk::Result<sdk::Value> ValidateAt(const ChoreoParamSpec& spec, const sdk::Value
         body = &r->fields.begin()->second;
       } else if (auto* s = std::get_if<std::string>(&raw)) {
         tag = *s;
+      } else if (std::holds_alternative<std::vector<double>>(raw) ||
+                 std::holds_alternative<std::vector<glm::dvec3>>(raw) ||
+                 std::holds_alternative<sdk::Grid>(raw) ||
+                 std::holds_alternative<sdk::RecordList>(raw)) {
+        // a bare list is the value of the first alternative that takes a list (a path's
+        // control points: path=[(0, 0), (1, 0), ...] for {'bspline': [...]})
+        for (uint32_t i = 0; i < spec.child_count && tag.empty(); ++i) {
+          const ChoreoParamType t = spec.children[i].type;
+          if (t == CHOREO_PARAM_REAL_LIST || t == CHOREO_PARAM_VEC3_LIST ||
+              t == CHOREO_PARAM_GRID || t == CHOREO_PARAM_RECORD_LIST) {
+            tag = spec.children[i].name;
+            body = &raw;
+          }
+        }
+        if (tag.empty()) {
+          return WrongType(label, raw, "a one-key dict {tag: value} with tag one of " + all);
+        }
       } else {
         return WrongType(label, raw, "a one-key dict {tag: value} with tag one of " + all);
       }

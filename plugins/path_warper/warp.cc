@@ -26,6 +26,13 @@ constexpr sdk::ParamSpec kArc[] = {
     sdk::Enum("turn", "left", "left|right", "Which way it turns."),
     sdk::Real("angle", "rad", std::numbers::pi / 2, {1e-6, 1e4}, "How far it turns."),
 };
+constexpr sdk::ParamSpec kArcAt[] = {
+    sdk::Vec2("start", "m", "(0, 0)", sdk::kAnyReal, "Where it starts, world (x, y)."),
+    sdk::Real("heading", "rad", 0.0, sdk::kAnyReal, "Its direction there, from +x about +z."),
+    sdk::Real("radius", "m", 3.0, {1e-3, 1e6}, "Radius."),
+    sdk::Real("sweep", "rad", std::numbers::pi / 2, {-1e4, 1e4},
+              "How far it turns: > 0 to the left, < 0 to the right."),
+};
 constexpr sdk::ParamSpec kPaths[] = {
     sdk::Enum("auto", "fitted", "fitted", "The fitted path, unchanged (the identity edit)."),
     sdk::GridParam("bspline", "m", sdk::kAnyReal, {4, 0}, {2, 3},
@@ -37,6 +44,7 @@ constexpr sdk::ParamSpec kPaths[] = {
                      "A circle from the fitted path's start, along its start direction."),
     sdk::RecordParam("arc", kArc,
                      "An arc from the fitted path's start, along its start direction."),
+    sdk::RecordParam("arc_at", kArcAt, "An arc anywhere (what a choreo.Path arc or circle gives)."),
 };
 
 std::string Num(double x) {
@@ -110,6 +118,12 @@ sdk::Result<sdk::PathCurve> CurveFromParameter(const sdk::Tagged& path,
   if (path.tag == "line") {
     const glm::dvec2 a = std::get<glm::dvec2>(r.Get("from")), b = std::get<glm::dvec2>(r.Get("to"));
     return prefixed(sdk::PathCurve::Line({a.x, a.y}, {b.x, b.y}));
+  }
+  if (path.tag == "arc_at") {
+    const glm::dvec2 start = std::get<glm::dvec2>(r.Get("start"));
+    return prefixed(sdk::PathCurve::Arc({start.x, start.y}, std::get<double>(r.Get("heading")),
+                                        std::get<double>(r.Get("radius")),
+                                        std::get<double>(r.Get("sweep"))));
   }
   // circle and arc: from the fitted path's first frame along its direction there (digest test 6)
   const double radius = std::get<double>(r.Get("radius"));

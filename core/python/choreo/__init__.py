@@ -22,10 +22,11 @@ from ._choreo import SceneError
 from .character import Character, CharacterError
 from .motion import (Model, Motion, MotionError, filter, from_recording, ik, read_bvh,  # noqa: A004
                      two_bone_ik, walk)
+from ._choreo import Path, PathError
 
 __all__ = ["World", "Handle", "ObjectProxy", "SceneError", "Character", "CharacterError", "load", "export_bvh",
            "plugins", "Motion", "Model", "MotionError", "read_bvh", "filter", "from_recording", "ik",
-           "two_bone_ik", "walk",
+           "two_bone_ik", "walk", "Path", "PathError",
            "ABI_VERSION"]
 Motion.from_recording = staticmethod(from_recording)
 __version__ = _choreo.__version__

@@ -145,6 +145,20 @@ TEST(ParseValueText, ReadsDictsListsOfDictsAndRows) {
   EXPECT_FALSE(ParseValueText("{'time' 2}").ok());
 }
 
+TEST(ValidateValue, ABareListIsTheFirstAlternativeThatTakesAList) {
+  auto v = ValidateValue(kShape, std::vector<glm::dvec3>{{0, 0, 0}, {1, 0, 0}});
+  ASSERT_TRUE(v.ok()) << v.status().message();
+  const auto& t = std::get<sdk::Tagged>(v.value());
+  EXPECT_EQ(t.tag, "polyline");
+  EXPECT_EQ(std::get<std::vector<glm::dvec3>>(t.value()).size(), 2u);
+  // without a list alternative a list is the wrong type
+  static constexpr sdk::ParamSpec kRound[] = {sdk::RecordParam("circle", kCircle, "A circle.")};
+  static constexpr sdk::ParamSpec kOnlyRound =
+      sdk::TaggedParam("shape", kRound, "{'circle': {}}", "S.");
+  EXPECT_THAT(ErrorOf(kOnlyRound, std::vector<double>{1, 2}),
+              ::testing::HasSubstr("expected a one-key dict {tag: value} with tag one of circle"));
+}
+
 TEST(ValidateValue, RecordListFillsFieldDefaultsAndNamesIndexAndField) {
   sdk::RecordList given = {Rec({{"time", 0.0}}), Rec({{"time", int64_t{1}}, {"height", 2.0}}),
                            Rec({{"time", -1.0}})};
