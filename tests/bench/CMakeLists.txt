@@ -60,3 +60,14 @@ if(TARGET choreo_articulated AND TARGET choreo_antagonistic)
   add_dependencies(choreo_bench_antagonistic choreo_articulated choreo_antagonistic
     choreo_integrators choreo_environments)
 endif()
+
+# the path warper's drag loop (DragPath + PathWarper::Apply) and its footplant cleanup, on a
+# 550-frame, 18-step walk; the cleanup's sources are compiled in, as its tests do
+if(TARGET choreo_path_warper)
+  add_executable(choreo_bench_path_warper path_warper_bench.cc
+    ${PROJECT_SOURCE_DIR}/plugins/path_warper/cleanup.cc)
+  target_include_directories(choreo_bench_path_warper PRIVATE
+    ${PROJECT_SOURCE_DIR}/plugins/path_warper)
+  target_link_libraries(choreo_bench_path_warper PRIVATE choreo::sdk benchmark::benchmark
+    choreo_flags)
+endif()
