@@ -613,12 +613,12 @@ sdk::Result<std::map<std::string, sdk::Value>> ParseKeyValues(std::string_view t
     size_t eq = s.find('=', i);
     if (eq == std::string::npos) return sdk::Status::Error("expected key=value in '" + s + "'");
     std::string key = Trim(std::string_view(s).substr(i, eq - i));
-    // a value runs to the next space outside brackets
+    // a value runs to the next space outside brackets and braces (a dict's "key: value" has one)
     size_t j = eq + 1;
     int depth = 0;
     while (j < s.size() && (depth > 0 || !std::isspace(static_cast<unsigned char>(s[j])))) {
-      if (s[j] == '(' || s[j] == '[') ++depth;
-      if (s[j] == ')' || s[j] == ']') --depth;
+      if (s[j] == '(' || s[j] == '[' || s[j] == '{') ++depth;
+      if (s[j] == ')' || s[j] == ']' || s[j] == '}') --depth;
       ++j;
     }
     auto v = ParseValueText(std::string_view(s).substr(eq + 1, j - eq - 1));

@@ -1,6 +1,6 @@
 // The path warper's interactive loop on the digest's lantern-sized clip (003 §5, §7 test 15): a
 // generated forward walk of 550 frames at 30 Hz with a 2 s stride, so 18 steps (one a second, as
-// the paper's search motion), one core.
+// the paper's search motion), duty 0.55, one core.
 //
 // BM_DragAndReapply: one drag event, the least-squares drag of a curve point (DragPath) and the
 // motion put back onto the new path in exact arc-length mode (PathWarper::Apply: arc-length
@@ -32,19 +32,24 @@ constexpr double kPi = 3.14159265358979323846;
 struct Setup {
   sdk::Motion motion;
   sdk::PathWarper warper;
-  size_t footprints = 0;
+  size_t steps = 0;
 };
 
 const Setup& GetSetup() {
   static const Setup setup = [] {
-    // the lantern-sized walk: 550 frames at 30 Hz (18.3 s), one step a second
+    // the lantern-sized walk: 550 frames at 30 Hz, one step a second; duty 0.55 plants 1.1
+    // feet a frame on average, the paper's 6.7 scalar constraints a frame (digest §4.3)
     sdk::WalkOptions o;
     o.fps = 30.0;
-    o.duration = 549.0 / 30.0;
+    o.duration = 550.0 / 30.0;  // the generator makes round(duration·fps) frames
     o.cycle = 2.0;
+    o.duty = 0.55;
     sdk::Walk walk = sdk::GenerateWalk(sdk::WalkVariant::kForward, o).value();
     sdk::PathWarper warper = sdk::PathWarper::Fit(walk.motion).value();
-    return Setup{walk.motion, std::move(warper), walk.footprints.size()};
+    // steps: the feet that land during the clip (both stand at its first frame)
+    size_t steps = 0;
+    for (const sdk::Footprint& f : walk.footprints) steps += f.first > 0 ? 1 : 0;
+    return Setup{walk.motion, std::move(warper), steps};
   }();
   return setup;
 }
@@ -85,7 +90,7 @@ void BM_DragAndReapply(benchmark::State& state) {
   const sdk::PathCurve dragged = sdk::DragPath(initial, {{drag.u, goal}}).value();
   const sdk::PathWarpResult r = s.warper.Apply(dragged, options).value();
   state.counters["frames"] = static_cast<double>(r.motion.frame_count());
-  state.counters["steps"] = static_cast<double>(s.footprints);
+  state.counters["steps"] = static_cast<double>(s.steps);
   state.counters["pin_residual_m"] = (dragged.Point(drag.u) - goal).norm();
   state.counters["constraints"] = 0;
   state.counters["max_target_error_m"] = 0;
@@ -137,7 +142,7 @@ void RunCleanup(benchmark::State& state, path_warper::CleanupMethod method) {
   path_warper::CleanupReport report;
   const sdk::Motion out = path_warper::Cleanup(c.edited, c.targets, options, report).value();
   state.counters["frames"] = static_cast<double>(out.frame_count());
-  state.counters["steps"] = static_cast<double>(GetSetup().footprints);
+  state.counters["steps"] = static_cast<double>(GetSetup().steps);
   state.counters["pin_residual_m"] = 0;
   state.counters["constraints"] = c.scalars;
   state.counters["max_target_error_m"] = report.max_target_error;

@@ -92,6 +92,18 @@ TEST(ParseKeyValues, SplitsOnSpacesOutsideBrackets) {
   EXPECT_EQ(std::get<glm::dvec3>(kv.value().at("force")).x, 0.1);
 }
 
+// a dict as Python writes it has spaces after its colons: the value runs to its closing brace
+TEST(ParseKeyValues, KeepsADictWithSpacesWhole) {
+  auto kv = ParseKeyValues("path={'circle': {'radius': 3, 'turn': 'right'}} mode=arclength");
+  ASSERT_TRUE(kv.ok()) << kv.status().message();
+  ASSERT_EQ(kv.value().size(), 2u);
+  const auto& path = std::get<sdk::Record>(kv.value().at("path"));
+  const auto& circle = std::get<sdk::Record>(path.fields.at("circle"));
+  EXPECT_EQ(std::get<int64_t>(circle.fields.at("radius")), 3);
+  EXPECT_EQ(std::get<std::string>(circle.fields.at("turn")), "right");
+  EXPECT_EQ(std::get<std::string>(kv.value().at("mode")), "arclength");
+}
+
 // ---- structured types: records, record lists, grids, tagged values ----
 
 constexpr sdk::ParamSpec kKeyframe[] = {
