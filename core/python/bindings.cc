@@ -51,8 +51,9 @@ choreo::sdk::Value ToValue(const py::handle& h, const std::string& key) {
   if (py::isinstance<py::float_>(h)) return Value{h.cast<double>()};
   if (py::isinstance<py::str>(h)) return Value{h.cast<std::string>()};
   if (auto motion = choreo::python::MotionValue(h)) return *motion;
-  // objects that stand for a parameter value of their own (choreo.Path: a tagged curve)
-  if (py::hasattr(h, "_choreo_value")) return ToValue(h.attr("_choreo_value")(), key);
+  // objects that stand for a parameter value of their own (choreo.Path: a tagged curve); asked of
+  // the type, since an object proxy's own attribute lookup would build the world
+  if (py::hasattr(py::type::of(h), "_choreo_value")) return ToValue(h.attr("_choreo_value")(), key);
   if (py::hasattr(h, "_choreo_ref")) {
     auto ref = h.attr("_choreo_ref").cast<std::tuple<uint32_t, uint32_t, std::string>>();
     return Value{choreo::sdk::ObjectRef{std::get<0>(ref), std::get<1>(ref), std::get<2>(ref)}};

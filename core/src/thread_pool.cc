@@ -7,12 +7,11 @@ namespace choreo::core {
 
 ThreadPool::ThreadPool(int threads) {
   for (int i = 1; i < threads; ++i) {
-    workers_.emplace_back([this] {
-      // named so a debugger, top -H and the tests tell the world's workers from the threads that
-      // libraries start on their own (Embree's TBB starts some when a device is released)
-      pthread_setname_np(pthread_self(), "choreo-worker");
-      WorkerLoop();
-    });
+    workers_.emplace_back([this] { WorkerLoop(); });
+    // named so a debugger, top -H and the tests tell the world's workers from the threads that
+    // libraries start on their own (Embree's TBB starts some when a device is released); named
+    // here, not in the thread, so the name is there as soon as the pool is
+    pthread_setname_np(workers_.back().native_handle(), "choreo-worker");
   }
 }
 
