@@ -203,19 +203,19 @@ def plot(path_png, title, original, edited, cleaned, new_path, target_list):
 
 def playback_world(motions, colors, spacing):
     """A world in which each motion is played by a kinematic character, the k-th offset by
-    k·spacing (m, a vector), and a camera that frames them all from above; run it with
-    world.run(until=world_duration)."""
-    fps = motions[0].fps
-    world = choreo.World(dt=1.0 / fps)
-    lo, hi = np.full(2, np.inf), np.full(2, -np.inf)
-    for k, (motion, color) in enumerate(zip(motions, colors)):
-        offset = k * np.asarray(spacing, dtype=float)
-        world.add("choreo.motion.playback", name=f"character_{k}", motion=motion,
-                  offset=tuple(offset), color=color)
-        xy = motion.q[:, 0:2] + offset[:2]
-        lo, hi = np.minimum(lo, xy.min(axis=0)), np.maximum(hi, xy.max(axis=0))
-    centre = 0.5 * (lo + hi)
-    size = float(np.max(hi - lo)) + 2.0
-    world.camera(eye=(centre[0], centre[1] - 0.9 * size, 0.75 * size),
-                 target=(centre[0], centre[1], 0.5), fov=0.8)
+    k·spacing (m, a horizontal vector), and a camera that rides along with the first one, ahead
+    of it and to the side, so that all of them stay in view; run it with
+    world.run(until=duration)."""
+    world = choreo.World(dt=1.0 / motions[0].fps)
+    names = [world.add("choreo.motion.playback", name=f"character_{k}", motion=motion,
+                       offset=tuple(k * np.asarray(spacing, dtype=float)), color=color)
+             for k, (motion, color) in enumerate(zip(motions, colors))]
+    q = motions[0].q
+    middle = q[0, :3] + 0.5 * (len(motions) - 1) * np.asarray(spacing, dtype=float)
+    ahead = q[min(len(q) - 1, int(motions[0].fps)), :3] - q[0, :3]  # where it goes in 1 s
+    ahead[2] = 0.0
+    ahead /= np.linalg.norm(ahead)
+    away = -np.asarray(spacing, dtype=float) / np.linalg.norm(spacing)
+    eye = middle + 5.0 * ahead + 2.5 * away + (0.0, 0.0, 1.6)
+    world.camera(eye=tuple(eye), target=(middle[0], middle[1], 0.8), follow=names[0], fov=0.8)
     return world

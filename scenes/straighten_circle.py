@@ -16,8 +16,8 @@ Writes, into ./straighten_circle/ (or --out): straighten_circle_before.bvh (re-p
 cleanup) and straighten_circle_after.bvh (after cleanup), each with its annotations, and
 straighten_circle.png, a top-down plot of the root and foot traces before and after cleanup with
 the plant targets marked. The world plays the result with the kinematic playback character
-(choreo.motion.playback), the motion before cleanup beside it (3 m to +x, in red); --render
-makes the MP4 of that.
+(choreo.motion.playback), the motion before cleanup beside it (1.5 m to +x, in red), with the
+camera riding along; --render makes the MP4 of that.
 
 Prints the largest distance of a constrained heel or toe from its target before and after
 cleanup, measured by the scene from Eq. 1 at each plant's middle frame and as the filter reports
@@ -50,5 +50,5 @@ plot(os.path.join(args.out, NAME + ".png"),
      f"{label} straightened onto a line (arc-length mode)", original, edited, cleaned, line,
      target_list)
 
-world = playback_world([cleaned, edited], [(0.35, 0.55, 0.85), (0.85, 0.35, 0.3)], (3.0, 0, 0))
+world = playback_world([cleaned, edited], [(0.35, 0.55, 0.85), (0.85, 0.35, 0.3)], (1.5, 0, 0))
 world.run(until=(original.frame_count - 1) / original.fps)
