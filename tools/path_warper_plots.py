@@ -20,7 +20,6 @@ number the page quotes:
 a user's run of them draws.
 """
 
-import math
 import os
 import shutil
 import subprocess
@@ -82,8 +81,9 @@ def negative_control():
     t = np.arange(walk.frame_count) / walk.fps
     fig, (top, bottom) = plt.subplots(2, 1, figsize=(9.0, 5.6), sharex=True)
     side = "l" if names[knee].startswith("Left") else "r"
-    for first, last in [(a["first"], a["last"]) for a in walk.annotations
-                                        if a["kind"] == "plant" and a["effector"][-2:] == "_" + side]:
+    plants = [(a["first"], a["last"]) for a in walk.annotations
+              if a["kind"] == "plant" and a["effector"].endswith("_" + side)]
+    for first, last in plants:
         for axis in (top, bottom):
             axis.axvspan(first / walk.fps, last / walk.fps, color="0.92", lw=0)
     for cleanup, label, color in (("pfik", "per-frame IK (PFIK)", "tab:red"),
