@@ -6,10 +6,12 @@
 // motion put back onto the new path in exact arc-length mode (PathWarper::Apply: arc-length
 // table, Newton inversion, Eq. 1 on every frame). Aim ≤ 1 ms; the paper's 30 Hz (33 ms) is the
 // least acceptable.
-// BM_Cleanup: the footplant cleanup (PFIK+F, choreo::path_warper::Cleanup) of the walk re-pathed
-// onto a circle of R = 3 m in arc-length mode, with the plant targets of PlantTargets, about
-// 3,700 scalar constraints (the paper's "over 3700"). Aim ≤ 5 ms; the paper's 5 Hz (200 ms) is
-// the least acceptable. BM_CleanupPerFrameIk times the negative control on the same input.
+// BM_Cleanup: recipe step 5 after an edit, the plant targets (PlantTargets) and the footplant
+// cleanup (PFIK+F, choreo::path_warper::Cleanup), of the walk re-pathed onto a circle of R = 3 m
+// in arc-length mode: 3,756 scalar constraints (the paper's "over 3700"). Aim ≤ 5 ms; the paper's
+// 5 Hz (200 ms) is the least acceptable. BM_CleanupPerFrameIk times the negative control (targets
+// and per-frame IK alone) on the same input, BM_PlantTargets the targets alone (its counter
+// max_target_error_m: the error before cleanup).
 //
 // Each checks its result after timing (the drag's pin residual, the cleanup's worst target
 // error) and reports it as a counter. Run with --benchmark_repetitions=10 for medians with min
@@ -99,6 +101,8 @@ void BM_DragAndReapply(benchmark::State& state) {
 
 struct CleanupCase {
   sdk::Motion edited;
+  std::vector<sdk::PathTransform> transforms;     // A_i of the edit
+  std::vector<sdk::PlantConstraint> constraints;  // found once, when the motion is loaded
   std::vector<sdk::PlantTarget> targets;
   int scalars = 0;
   double error_before = 0.0;
@@ -115,9 +119,9 @@ const CleanupCase& GetCleanupCase() {
     sdk::PathWarpOptions options;
     options.timing = sdk::PathWarpOptions::Timing::kArcLength;
     sdk::PathWarpResult r = s.warper.Apply(circle, options).value();
-    const auto constraints = sdk::PlantConstraints(s.motion).value();
     CleanupCase out;
-    out.targets = sdk::PlantTargets(s.motion, r.transforms, constraints).value();
+    out.constraints = sdk::PlantConstraints(s.motion).value();
+    out.targets = sdk::PlantTargets(s.motion, r.transforms, out.constraints).value();
     for (const sdk::PlantTarget& t : out.targets) {
       out.scalars += 3 * (t.constraint.last - t.constraint.first + 1);
     }
@@ -125,6 +129,7 @@ const CleanupCase& GetCleanupCase() {
     path_warper::MeasureTargets(r.motion, out.targets, before);
     out.error_before = before.max_target_error;
     out.edited = std::move(r.motion);
+    out.transforms = std::move(r.transforms);
     return out;
   }();
   return c;
@@ -134,9 +139,12 @@ void RunCleanup(benchmark::State& state, path_warper::CleanupMethod method) {
   const CleanupCase& c = GetCleanupCase();
   path_warper::CleanupOptions options;
   options.method = method;
+  // recipe step 5 after each edit: the targets move with the path, then the cleanup
   for (auto _ : state) {
+    sdk::Result<std::vector<sdk::PlantTarget>> targets =
+        sdk::PlantTargets(GetSetup().motion, c.transforms, c.constraints);
     path_warper::CleanupReport report;
-    sdk::Result<sdk::Motion> out = path_warper::Cleanup(c.edited, c.targets, options, report);
+    sdk::Result<sdk::Motion> out = path_warper::Cleanup(c.edited, targets.value(), options, report);
     benchmark::DoNotOptimize(out.value().q.data());
   }
   path_warper::CleanupReport report;
@@ -148,6 +156,21 @@ void RunCleanup(benchmark::State& state, path_warper::CleanupMethod method) {
   state.counters["max_target_error_m"] = report.max_target_error;
   // a cleanup that did nothing would time nothing: the edit must have moved the feet
   if (c.error_before < 1e-2) state.SkipWithError("the circle edit left the plants in place");
+}
+
+// the targets alone: one FK pass per constrained point and frame
+void BM_PlantTargets(benchmark::State& state) {
+  const CleanupCase& c = GetCleanupCase();
+  for (auto _ : state) {
+    sdk::Result<std::vector<sdk::PlantTarget>> targets =
+        sdk::PlantTargets(GetSetup().motion, c.transforms, c.constraints);
+    benchmark::DoNotOptimize(targets.value().data());
+  }
+  state.counters["frames"] = static_cast<double>(c.edited.frame_count());
+  state.counters["steps"] = static_cast<double>(GetSetup().steps);
+  state.counters["pin_residual_m"] = 0;
+  state.counters["constraints"] = c.scalars;
+  state.counters["max_target_error_m"] = c.error_before;
 }
 
 void BM_Cleanup(benchmark::State& state) {
@@ -162,6 +185,11 @@ void BM_CleanupPerFrameIk(benchmark::State& state) {
 }  // namespace choreo
 
 BENCHMARK(choreo::BM_DragAndReapply)
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(0.5)
+    ->ComputeStatistics("min", choreo::bench::MinOf)
+    ->ComputeStatistics("max", choreo::bench::MaxOf);
+BENCHMARK(choreo::BM_PlantTargets)
     ->Unit(benchmark::kMillisecond)
     ->MinTime(0.5)
     ->ComputeStatistics("min", choreo::bench::MinOf)
