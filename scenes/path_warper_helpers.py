@@ -118,7 +118,12 @@ def target_error(motion, target_list):
 def report_errors(label, original, edited, cleaned, report):
     """Prints the worst target error before and after cleanup, measured here and as the filter
     reports it; returns the target list."""
-    target_list = targets(original, edited, plants(cleaned))
+    plant_list = plants(cleaned)
+    if not plant_list:
+        raise SystemExit(f"{label}: no plant annotations on heel_l, toe_l, heel_r or toe_r to "
+                         "measure (plants annotated on a whole foot are constrained by the "
+                         "filter, but this scene measures points)")
+    target_list = targets(original, edited, plant_list)
     before, after = target_error(edited, target_list), target_error(cleaned, target_list)
     values = report["values"]
     print(f"{label}: {original.frame_count} frames at {original.fps:g} Hz, "
