@@ -48,10 +48,12 @@ std::string Vec(const Eigen::Vector3d& v) {
 
 // ---- poses along one body path ----
 
-// the world pose of `body` from its parent's (the joint conventions of kinematics.h)
-void StepPose(const Body& body, const double* qb, const Pose<double>& parent, Pose<double>& pose) {
+// the world pose of `body` from its parent's (the joint conventions of kinematics.h);
+// `orientation` is body.orientation as a matrix
+void StepPose(const Body& body, const Eigen::Matrix3d& orientation, const double* qb,
+              const Pose<double>& parent, Pose<double>& pose) {
   const sdk::Joint& joint = body.joint;
-  const Eigen::Matrix3d R0 = parent.R * body.orientation.toRotationMatrix();
+  const Eigen::Matrix3d R0 = parent.R * orientation;
   pose.p = parent.p + parent.R * body.offset;
   switch (joint.type) {
     case JointType::kFixed:
@@ -88,15 +90,16 @@ void StepPose(const Body& body, const double* qb, const Pose<double>& parent, Po
   }
 }
 
-// world poses of the bodies of `path` (root first), into `out` (one per body of the path)
-void WalkPath(const CharacterModel& model, const std::vector<int>& path, const double* q,
-              std::vector<Pose<double>>& out) {
+// Poses of the bodies of `path` (each the parent of the next) into `out`, one per body: from
+// entry `from` on, the earlier ones being already right; the first body's parent at `start`
+// (the world by default). `orient` holds every body's orientation as a matrix.
+void WalkPath(const CharacterModel& model, const std::vector<Eigen::Matrix3d>& orient,
+              const std::vector<int>& path, const double* q, std::vector<Pose<double>>& out,
+              size_t from = 0, const Pose<double>& start = {}) {
   out.resize(path.size());
-  Pose<double> world;
-  for (size_t k = 0; k < path.size(); ++k) {
-    const int b = path[k];
-    StepPose(model.bodies[static_cast<size_t>(b)], q + model.q_index[static_cast<size_t>(b)],
-             k == 0 ? world : out[k - 1], out[k]);
+  for (size_t k = from; k < path.size(); ++k) {
+    const size_t b = static_cast<size_t>(path[k]);
+    StepPose(model.bodies[b], orient[b], q + model.q_index[b], k == 0 ? start : out[k - 1], out[k]);
   }
 }
 
@@ -176,6 +179,30 @@ std::string TargetName(const std::vector<sdk::PlantTarget>& targets, size_t t) {
   return "target " + std::to_string(t) + " (point '" + c.point.name + "', plant " +
          std::to_string(c.plant) + ", frames " + std::to_string(c.first) + "–" +
          std::to_string(c.last) + ")";
+}
+
+// The report's errors and drifts from the constrained points' positions (per target, per frame
+// of its interval).
+void Score(const std::vector<sdk::PlantTarget>& targets,
+           const std::vector<std::vector<Eigen::Vector3d>>& points, CleanupReport& report) {
+  report.constraint_error.assign(targets.size(), 0.0);
+  report.max_target_error = 0.0;
+  report.max_plant_drift = 0.0;
+  for (size_t t = 0; t < targets.size(); ++t) {
+    const sdk::PlantTarget& pt = targets[t];
+    const std::vector<Eigen::Vector3d>& w = points[t];
+    // the drift's reference: the plant's instant, within this point's own interval
+    const size_t ref = static_cast<size_t>(
+        std::clamp(pt.instant, pt.constraint.first, pt.constraint.last) - pt.constraint.first);
+    double error = 0.0, drift = 0.0;
+    for (size_t k = 0; k < w.size(); ++k) {
+      error = std::max(error, (w[k] - pt.target[k]).norm());
+      drift = std::max(drift, ((w[k] - w[ref]) - (pt.target[k] - pt.target[ref])).norm());
+    }
+    report.constraint_error[t] = error;
+    report.max_target_error = std::max(report.max_target_error, error);
+    report.max_plant_drift = std::max(report.max_plant_drift, drift);
+  }
 }
 
 // ---- the B-spline displacement fit ----
@@ -288,8 +315,12 @@ class Solver {
   void PerFrame(std::vector<double>& q);
   // notes the targets of frame i of the leg as out of reach in this IK pass
   void Unreachable(const Leg& leg, size_t i);
+  // the world position of every constrained point, into points_
+  void Positions(const std::vector<double>& q);
   // the largest distance of a constrained point from its target
   double MaxError(const std::vector<double>& q);
+  // the report's errors and drifts
+  void Measure(const std::vector<double>& q, CleanupReport& report);
   // warnings for the targets the last IK pass could not reach
   void Warn(CleanupReport& report) const;
 
@@ -308,9 +339,11 @@ class Solver {
   const double fps_;
   const int n_;
   const int nq_ = model_.nq;
+  std::vector<Eigen::Matrix3d> orient_;  // per body: its orientation as a matrix
   std::vector<Leg> legs_;
   std::vector<char> unreachable_;  // per target: the last IK pass could not reach it
   std::vector<int> unreachable_frame_;
+  std::vector<std::vector<Eigen::Vector3d>> points_;  // per target, per frame: where it is
   // scratch
   std::vector<Pose<double>> poses_;
   std::vector<double> frame_, values_, fit_;
@@ -334,6 +367,7 @@ sdk::Status Solver::Prepare(const sdk::Motion& edited) {
   }
   sdk::Result<std::vector<sdk::PlantEffector>> feet = sdk::DefaultFeet(m);
   if (!feet.ok()) return sdk::Status::Error(who + ": " + feet.status().message());
+  for (const Body& b : m.bodies) orient_.push_back(b.orientation.toRotationMatrix());
   sdk::Kinematics<double> neutral;
   const Eigen::VectorXd q0 = m.NeutralQ();
   sdk::ForwardKinematics(m, q0.data(), neutral);
@@ -429,20 +463,18 @@ sdk::Status Solver::Prepare(const sdk::Motion& edited) {
     std::vector<std::vector<Entry>> per_frame(static_cast<size_t>(n_));
     for (const int t : leg_targets[l]) {
       const sdk::PlantConstraint& c = targets_[static_cast<size_t>(t)].constraint;
-      std::vector<int> path;
-      for (int b = c.point.body; b >= 0; b = m.bodies[static_cast<size_t>(b)].parent) {
-        path.push_back(b);
+      std::vector<int> below;  // the bodies from the foot's child down to the point's body
+      for (int b = c.point.body; b != leg.foot; b = m.bodies[static_cast<size_t>(b)].parent) {
+        below.push_back(b);
       }
-      std::reverse(path.begin(), path.end());
-      const size_t foot_at =
-          static_cast<size_t>(std::find(path.begin(), path.end(), leg.foot) - path.begin());
+      std::reverse(below.begin(), below.end());
       for (int f = c.first; f <= c.last; ++f) {
-        WalkPath(m, path, edited.frame(static_cast<size_t>(f)), poses);
-        const Pose<double>& foot = poses[foot_at];
-        const Pose<double>& own = poses.back();
-        const Eigen::Vector3d world = own.p + own.R * c.point.local;
-        per_frame[static_cast<size_t>(f)].push_back(
-            {t, f - c.first, foot.R.transpose() * (world - foot.p)});
+        Eigen::Vector3d local = c.point.local;
+        if (!below.empty()) {
+          WalkPath(m, orient_, below, edited.frame(static_cast<size_t>(f)), poses);
+          local = poses.back().p + poses.back().R * c.point.local;
+        }
+        per_frame[static_cast<size_t>(f)].push_back({t, f - c.first, local});
       }
     }
     for (int f = 0; f < n_; ++f) {
@@ -456,6 +488,8 @@ sdk::Status Solver::Prepare(const sdk::Motion& edited) {
   }
   unreachable_.assign(targets_.size(), 0);
   unreachable_frame_.assign(targets_.size(), -1);
+  points_.resize(targets_.size());
+  for (size_t t = 0; t < targets_.size(); ++t) points_[t].resize(targets_[t].target.size());
   frame_.resize(static_cast<size_t>(nq_));
   ik_options_.tolerance = 1e-9;
   ik_options_.orientation_tolerance = 1e-9;
@@ -493,7 +527,7 @@ void Solver::FootGoal(const Leg& leg, size_t i, const Pose<double>& foot, Eigen:
 
 bool Solver::SolveFrame(const Leg& leg, size_t i, double* q) {
   const CharacterModel& m = model_;
-  WalkPath(m, leg.chain.path, q, poses_);
+  WalkPath(m, orient_, leg.chain.path, q, poses_);
   Eigen::Matrix3d R;
   Eigen::Vector3d p;
   FootGoal(leg, i, poses_.back(), R, p);
@@ -502,9 +536,8 @@ bool Solver::SolveFrame(const Leg& leg, size_t i, double* q) {
     // ankle joint turns the foot to its goal orientation
     const Eigen::Vector3d pole = poses_[leg.knee_at].p;
     const sdk::TwoBoneReport rep = sdk::SolveTwoBone(m, leg.chain, p, pole, q);
-    WalkPath(m, leg.chain.path, q, poses_);
-    const Body& foot = m.bodies[static_cast<size_t>(leg.foot)];
-    const Eigen::Matrix3d R0 = poses_[leg.knee_at].R * foot.orientation.toRotationMatrix();
+    WalkPath(m, orient_, leg.chain.path, q, poses_, leg.hip_at);
+    const Eigen::Matrix3d R0 = poses_[leg.knee_at].R * orient_[static_cast<size_t>(leg.foot)];
     Eigen::Quaterniond local(R0.transpose() * R);
     local.normalize();
     double* qf = q + m.q_index[static_cast<size_t>(leg.foot)];
@@ -544,7 +577,7 @@ void Solver::LowerRoot(std::vector<double>& q, CleanupReport& report) {
     const double reach = options_.reach * leg.length;
     for (size_t i = 0; i < leg.frames.size(); ++i) {
       const int f = leg.frames[i];
-      WalkPath(m, leg.chain.path, q.data() + static_cast<size_t>(f) * nq_, poses_);
+      WalkPath(m, orient_, leg.chain.path, q.data() + static_cast<size_t>(f) * nq_, poses_);
       Eigen::Matrix3d R;
       Eigen::Vector3d ankle;
       FootGoal(leg, i, poses_.back(), R, ankle);
@@ -683,21 +716,35 @@ void Solver::PerFrame(std::vector<double>& q) {
   }
 }
 
-double Solver::MaxError(const std::vector<double>& q) {
-  double worst = 0.0;
+void Solver::Positions(const std::vector<double>& q) {
   for (const Leg& leg : legs_) {
     for (size_t i = 0; i < leg.frames.size(); ++i) {
-      WalkPath(model_, leg.chain.path, q.data() + static_cast<size_t>(leg.frames[i]) * nq_, poses_);
+      WalkPath(model_, orient_, leg.chain.path, q.data() + static_cast<size_t>(leg.frames[i]) * nq_,
+               poses_);
       const Pose<double>& foot = poses_.back();
       for (size_t x = leg.start[i]; x < leg.start[i + 1]; ++x) {
         const Entry& en = leg.entries[x];
-        const Eigen::Vector3d& t =
-            targets_[static_cast<size_t>(en.target)].target[static_cast<size_t>(en.k)];
-        worst = std::max(worst, (foot.p + foot.R * en.local - t).norm());
+        points_[static_cast<size_t>(en.target)][static_cast<size_t>(en.k)] =
+            foot.p + foot.R * en.local;
       }
     }
   }
+}
+
+double Solver::MaxError(const std::vector<double>& q) {
+  Positions(q);
+  double worst = 0.0;
+  for (size_t t = 0; t < targets_.size(); ++t) {
+    for (size_t k = 0; k < points_[t].size(); ++k) {
+      worst = std::max(worst, (points_[t][k] - targets_[t].target[k]).norm());
+    }
+  }
   return worst;
+}
+
+void Solver::Measure(const std::vector<double>& q, CleanupReport& report) {
+  Positions(q);
+  Score(targets_, points_, report);
 }
 
 void Solver::Warn(CleanupReport& report) const {
@@ -714,36 +761,22 @@ void Solver::Warn(CleanupReport& report) const {
 
 void MeasureTargets(const sdk::Motion& motion, const std::vector<sdk::PlantTarget>& targets,
                     CleanupReport& report) {
-  report.constraint_error.assign(targets.size(), 0.0);
-  report.max_target_error = 0.0;
-  report.max_plant_drift = 0.0;
-  if (targets.empty()) return;
   std::vector<int> body(targets.size());
   std::vector<Eigen::Vector3d> local(targets.size());
   for (size_t t = 0; t < targets.size(); ++t) {
     body[t] = targets[t].constraint.point.body;
     local[t] = targets[t].constraint.point.local;
   }
-  const std::vector<Eigen::Vector3d> w = sdk::PointPositions(motion, body, local);
+  const std::vector<Eigen::Vector3d> w =
+      targets.empty() ? std::vector<Eigen::Vector3d>{} : sdk::PointPositions(motion, body, local);
   const size_t np = targets.size();
+  std::vector<std::vector<Eigen::Vector3d>> points(np);
   for (size_t t = 0; t < np; ++t) {
-    const sdk::PlantTarget& pt = targets[t];
-    const int first = pt.constraint.first, last = pt.constraint.last;
-    // the reference frame of the drift: the plant's instant, within this point's interval
-    const int ref = std::clamp(pt.instant, first, last);
-    const Eigen::Vector3d& w_ref = w[static_cast<size_t>(ref) * np + t];
-    const Eigen::Vector3d& t_ref = pt.target[static_cast<size_t>(ref - first)];
-    double error = 0.0, drift = 0.0;
-    for (int f = first; f <= last; ++f) {
-      const Eigen::Vector3d& wf = w[static_cast<size_t>(f) * np + t];
-      const Eigen::Vector3d& tf = pt.target[static_cast<size_t>(f - first)];
-      error = std::max(error, (wf - tf).norm());
-      drift = std::max(drift, ((wf - w_ref) - (tf - t_ref)).norm());
+    for (int f = targets[t].constraint.first; f <= targets[t].constraint.last; ++f) {
+      points[t].push_back(w[static_cast<size_t>(f) * np + t]);
     }
-    report.constraint_error[t] = error;
-    report.max_target_error = std::max(report.max_target_error, error);
-    report.max_plant_drift = std::max(report.max_plant_drift, drift);
   }
+  Score(targets, points, report);
 }
 
 sdk::Result<sdk::Motion> Cleanup(const sdk::Motion& edited,
@@ -768,7 +801,7 @@ sdk::Result<sdk::Motion> Cleanup(const sdk::Motion& edited,
   Solver solver(*edited.model, targets, options, edited.fps, n);
   if (sdk::Status s = solver.Prepare(edited); !s.ok()) return s;
   if (options.method == CleanupMethod::kNone || targets.empty()) {
-    MeasureTargets(edited, targets, report);
+    solver.Measure(edited.q, report);
     return edited;
   }
 
@@ -789,7 +822,7 @@ sdk::Result<sdk::Motion> Cleanup(const sdk::Motion& edited,
     }
     if (options.final_pass) solver.FinalPass(q);
   }
-  MeasureTargets(out, targets, report);
+  solver.Measure(q, report);
   solver.Warn(report);
   return out;
 }

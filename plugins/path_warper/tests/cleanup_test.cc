@@ -73,9 +73,10 @@ struct Case {
 // Digest test 13 (b) without the path machinery: stretching a straight walk's path by 1.1 along
 // its travel direction in time mode moves the root by 0.1·(its progress) along that direction,
 // A_i = T(0.1·σ_i·d̂); each plant's targets are the original points moved by A at its middle.
-Case StretchedWalk(double fps) {
+Case StretchedWalk(double fps, bool heel_rise = false) {
   sdk::WalkOptions o;
   o.fps = fps;
+  o.heel_rise = heel_rise;
   Case c;
   c.original = Generate(sdk::WalkVariant::kForward, o).motion;
   c.edited = c.original;
@@ -313,7 +314,8 @@ TEST_P(Rates, StretchedWalkPlantsAreRestoredWithinAMillimetre) {
   // the report is what an independent measurement of the result finds
   CleanupReport after;
   MeasureTargets(clean.value(), c.targets, after);
-  EXPECT_EQ(after.max_target_error, report.max_target_error);
+  EXPECT_NEAR(after.max_target_error, report.max_target_error, 1e-12);
+  EXPECT_NEAR(after.max_plant_drift, report.max_plant_drift, 1e-12);
   RecordProperty("drift_before_mm", std::to_string(before.max_plant_drift * 1e3));
   RecordProperty("error_after_mm", std::to_string(report.max_target_error * 1e3));
   RecordProperty("levels", report.levels);
