@@ -53,7 +53,9 @@ std::string Vec(const Eigen::Vector3d& v) {
 void StepPose(const Body& body, const Eigen::Matrix3d& orientation, const double* qb,
               const Pose<double>& parent, Pose<double>& pose) {
   const sdk::Joint& joint = body.joint;
-  const Eigen::Matrix3d R0 = parent.R * orientation;
+  // most bodies of a skeleton read from BVH sit unturned in their parent
+  const Eigen::Matrix3d R0 =
+      body.orientation.coeffs() == Eigen::Vector4d(0, 0, 0, 1) ? parent.R : parent.R * orientation;
   pose.p = parent.p + parent.R * body.offset;
   switch (joint.type) {
     case JointType::kFixed:
@@ -115,16 +117,19 @@ struct Entry {
 struct Leg {
   std::string foot_name;
   int foot = -1, knee = -1, hip = -1;
-  sdk::TwoBoneChain chain;         // hip → knee → foot, placing the ankle (the foot's origin)
-  double length = 0.0;             // hip–knee + knee–ankle, m
-  bool analytic = false;           // the foot hangs from the knee on one ball joint: closed form
-  std::vector<int> bodies;         // whose joints are the leg's, hip first
-  std::vector<int> vel;            // their velocities
-  size_t hip_at = 0, knee_at = 0;  // positions of hip and knee in chain.path
+  sdk::TwoBoneChain chain;  // hip → knee → foot, placing the ankle (the foot's origin)
+  double length = 0.0;      // hip–knee + knee–ankle, m
+  bool analytic = false;    // the foot hangs from the knee on one ball joint: closed form
+  std::vector<int> bodies;  // whose joints are the leg's, hip first
+  std::vector<int> vel;     // their velocities
+  size_t hip_at = 0;        // the hip's place in chain.path
+  size_t knee_at = 0;       // the knee's place in bodies
   // the constrained frames in order, and per frame its entries [start[i], start[i + 1])
   std::vector<int> frames;
   std::vector<size_t> start;
   std::vector<Entry> entries;
+  // per constrained frame: the pose of the hip's parent, which only the root's height moves
+  std::vector<Pose<double>> base;
 };
 
 // v = q1 ⊖ q0 over the leg's joints only
@@ -313,6 +318,8 @@ class Solver {
   void FinalPass(std::vector<double>& q);
   // plain per-frame IK, in place
   void PerFrame(std::vector<double>& q);
+  // the poses of the hips' parents at every constrained frame of q
+  void Bases(const std::vector<double>& q);
   // notes the targets of frame i of the leg as out of reach in this IK pass
   void Unreachable(const Leg& leg, size_t i);
   // the world position of every constrained point, into points_
@@ -444,10 +451,10 @@ sdk::Status Solver::Prepare(const sdk::Motion& edited) {
     leg.chain = std::move(chain).value();
     for (size_t k = 0; k < leg.chain.path.size(); ++k) {
       if (leg.chain.path[k] == leg.hip) leg.hip_at = k;
-      if (leg.chain.path[k] == leg.knee) leg.knee_at = k;
     }
     for (size_t k = leg.hip_at; k < leg.chain.path.size(); ++k) {
       const int b = leg.chain.path[k];
+      if (b == leg.knee) leg.knee_at = leg.bodies.size();
       leg.bodies.push_back(b);
       const int nv = sdk::JointNv(m.bodies[static_cast<size_t>(b)].joint.type);
       for (int v = 0; v < nv; ++v) leg.vel.push_back(m.v_index[static_cast<size_t>(b)] + v);
@@ -494,6 +501,7 @@ sdk::Status Solver::Prepare(const sdk::Motion& edited) {
   ik_options_.tolerance = 1e-9;
   ik_options_.orientation_tolerance = 1e-9;
   ik_options_.max_iterations = 50;
+  Bases(edited.q);
   return sdk::Status::Ok();
 }
 
@@ -527,7 +535,7 @@ void Solver::FootGoal(const Leg& leg, size_t i, const Pose<double>& foot, Eigen:
 
 bool Solver::SolveFrame(const Leg& leg, size_t i, double* q) {
   const CharacterModel& m = model_;
-  WalkPath(m, orient_, leg.chain.path, q, poses_);
+  WalkPath(m, orient_, leg.bodies, q, poses_, 0, leg.base[i]);
   Eigen::Matrix3d R;
   Eigen::Vector3d p;
   FootGoal(leg, i, poses_.back(), R, p);
@@ -536,7 +544,7 @@ bool Solver::SolveFrame(const Leg& leg, size_t i, double* q) {
     // ankle joint turns the foot to its goal orientation
     const Eigen::Vector3d pole = poses_[leg.knee_at].p;
     const sdk::TwoBoneReport rep = sdk::SolveTwoBone(m, leg.chain, p, pole, q);
-    WalkPath(m, orient_, leg.chain.path, q, poses_, leg.hip_at);
+    WalkPath(m, orient_, leg.bodies, q, poses_, 0, leg.base[i]);
     const Eigen::Matrix3d R0 = poses_[leg.knee_at].R * orient_[static_cast<size_t>(leg.foot)];
     Eigen::Quaterniond local(R0.transpose() * R);
     local.normalize();
@@ -620,6 +628,7 @@ void Solver::LowerRoot(std::vector<double>& q, CleanupReport& report) {
     }
     report.max_root_lowering = std::max(report.max_root_lowering, lower);
   }
+  Bases(q);
 }
 
 void Solver::FitLevel(std::vector<double>& q, double spacing) {
@@ -716,11 +725,23 @@ void Solver::PerFrame(std::vector<double>& q) {
   }
 }
 
+void Solver::Bases(const std::vector<double>& q) {
+  for (Leg& leg : legs_) {
+    leg.base.resize(leg.frames.size());
+    const std::vector<int> above(leg.chain.path.begin(),
+                                 leg.chain.path.begin() + static_cast<long>(leg.hip_at));
+    for (size_t i = 0; i < leg.frames.size(); ++i) {
+      WalkPath(model_, orient_, above, q.data() + static_cast<size_t>(leg.frames[i]) * nq_, poses_);
+      leg.base[i] = poses_.back();
+    }
+  }
+}
+
 void Solver::Positions(const std::vector<double>& q) {
   for (const Leg& leg : legs_) {
     for (size_t i = 0; i < leg.frames.size(); ++i) {
-      WalkPath(model_, orient_, leg.chain.path, q.data() + static_cast<size_t>(leg.frames[i]) * nq_,
-               poses_);
+      WalkPath(model_, orient_, leg.bodies, q.data() + static_cast<size_t>(leg.frames[i]) * nq_,
+               poses_, 0, leg.base[i]);
       const Pose<double>& foot = poses_.back();
       for (size_t x = leg.start[i]; x < leg.start[i + 1]; ++x) {
         const Entry& en = leg.entries[x];

@@ -30,8 +30,10 @@ struct CleanupOptions {
   /// m: the hierarchical fit stops once every constrained point is this close to its target.
   double tolerance = 0.5e-3;
   /// Levels of the fit: knot spacing 16 frames at 30 Hz on the first, halved on each next one,
-  /// never below 2 frames.
-  int max_levels = 4;
+  /// never below 2 frames. Three (16, 8, 4) leave about 1 mm for the final pass; a fourth level
+  /// (2-frame knots) gets to 0.2 mm without it but puts frame-scale wiggles into the plant edges
+  /// (README.md, "Cleanup").
+  int max_levels = 3;
   /// Per-frame IK at the constrained frames after the fit, eased in over 3 frames at 30 Hz on
   /// either side (C¹), so every reachable point ends on its target.
   bool final_pass = true;

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "choreo/sdk/path.h"
 #include "choreo/sdk/plants.h"
 #include "choreo/sdk/walk_generator.h"
 
@@ -34,96 +35,77 @@ sdk::Walk Generate(sdk::WalkVariant v, const sdk::WalkOptions& o) {
 
 // ---- edits and their targets ----
 
-// The constraints of a generated walk from its ground-truth annotations: each heel and toe
-// interval of a foot, the overlapping ones of one foot forming one plant.
-std::vector<sdk::PlantConstraint> WalkConstraints(const sdk::Motion& m) {
-  std::map<std::string, sdk::PlantPoint> points;
-  sdk::Result<std::vector<sdk::PlantEffector>> feet = sdk::DefaultFeet(*m.model);
-  EXPECT_TRUE(feet.ok()) << feet.status().message();
-  for (const sdk::PlantEffector& e : feet.value()) {
-    for (const sdk::PlantPoint& p : e.points) points[p.name] = p;
-  }
-  std::vector<sdk::PlantConstraint> out;
-  for (const sdk::MotionAnnotation& a : m.annotations) {
-    if (a.kind != "plant") continue;
-    EXPECT_TRUE(points.count(a.effector)) << a.effector;
-    out.push_back({points[a.effector], a.first, a.last, -1, false});
-  }
-  // plants: a foot's heel and toe intervals that overlap
-  int plants = 0;
-  for (size_t i = 0; i < out.size(); ++i) {
-    if (out[i].plant >= 0) continue;
-    out[i].plant = plants++;
-    for (size_t j = i + 1; j < out.size(); ++j) {
-      const bool same_foot = out[j].point.name.back() == out[i].point.name.back();
-      if (same_foot && out[j].first <= out[i].last && out[i].first <= out[j].last) {
-        out[j].plant = out[i].plant;
-      }
-    }
-  }
-  return out;
-}
-
 // What an edit gives the cleanup: the motion before and after, and the plant targets.
 struct Case {
   sdk::Motion original, edited;
   std::vector<sdk::PlantTarget> targets;
 };
 
-// Digest test 13 (b) without the path machinery: stretching a straight walk's path by 1.1 along
-// its travel direction in time mode moves the root by 0.1·(its progress) along that direction,
-// A_i = T(0.1·σ_i·d̂); each plant's targets are the original points moved by A at its middle.
-Case StretchedWalk(double fps, bool heel_rise = false) {
+// The two edits of digest test 13.
+enum class Edit {
+  kCircle,   // (a) onto a circle of 3 m from the path's start, tangent to it, arc-length mode
+  kStretch,  // (b) the path's control points scaled by 1.1 along the travel direction about
+             //     its first point, time mode
+};
+
+// The edit through the SDK's path warper (recipe steps 2–4), and the plant targets at each
+// plant's middle frame (§4.2).
+Case Warped(const sdk::Motion& motion, Edit edit) {
+  Case c;
+  c.original = motion;
+  sdk::Result<sdk::PathWarper> warper = sdk::PathWarper::Fit(motion);
+  EXPECT_TRUE(warper.ok()) << warper.status().message();
+  if (!warper.ok()) return c;
+  const sdk::PathFrames& frames = warper->initial_frames();
+  const Eigen::Vector2d p0 = frames.point.front();
+  sdk::PathWarpOptions options;
+  sdk::Result<sdk::Path> path = warper->initial_path();
+  if (edit == Edit::kCircle) {
+    options.timing = sdk::PathWarpOptions::Timing::kArcLength;
+    path = sdk::Path::Arc(p0, frames.heading.front(), 3.0, 2.0 * kPi);
+  } else {
+    const Eigen::Vector2d d = (frames.point.back() - p0).normalized();
+    const Eigen::Matrix2d stretch = Eigen::Matrix2d::Identity() + 0.1 * d * d.transpose();
+    path = warper->initial_path().Transformed(stretch, p0 - stretch * p0);
+  }
+  EXPECT_TRUE(path.ok()) << path.status().message();
+  sdk::Result<sdk::PathWarpResult> warped = warper->Apply(path.value(), options);
+  EXPECT_TRUE(warped.ok()) << warped.status().message();
+  sdk::Result<std::vector<sdk::PlantConstraint>> constraints = sdk::PlantConstraints(motion);
+  EXPECT_TRUE(constraints.ok()) << constraints.status().message();
+  if (!warped.ok() || !constraints.ok()) return c;
+  sdk::Result<std::vector<sdk::PlantTarget>> targets =
+      sdk::PlantTargets(motion, warped->transforms, constraints.value(), sdk::PlantInstant::kMid);
+  EXPECT_TRUE(targets.ok()) << targets.status().message();
+  c.edited = warped->motion;
+  if (targets.ok()) c.targets = std::move(targets).value();
+  return c;
+}
+
+Case WarpedWalk(double fps, Edit edit, bool heel_rise = false) {
   sdk::WalkOptions o;
   o.fps = fps;
   o.heel_rise = heel_rise;
-  Case c;
-  c.original = Generate(sdk::WalkVariant::kForward, o).motion;
-  c.edited = c.original;
-  const sdk::Motion& m = c.original;
-  const size_t n = m.frame_count();
-  const int nq = m.nq();
-  const Vec3 x0(m.frame(0)[0], m.frame(0)[1], m.frame(0)[2]);
-  const Vec3 x1(m.frame(n - 1)[0], m.frame(n - 1)[1], m.frame(n - 1)[2]);
-  Vec3 dir = x1 - x0;
-  dir.z() = 0.0;
-  dir.normalize();
-  std::vector<Vec3> shift(n);
-  for (size_t f = 0; f < n; ++f) {
-    const Vec3 x(m.frame(f)[0], m.frame(f)[1], m.frame(f)[2]);
-    shift[f] = 0.1 * (x - x0).dot(dir) * dir;
-    for (int k = 0; k < 3; ++k) c.edited.q[f * static_cast<size_t>(nq) + k] += shift[f][k];
-  }
-  const std::vector<sdk::PlantConstraint> constraints = WalkConstraints(m);
-  std::map<int, std::pair<int, int>> plant;  // plant → (first, last)
-  for (const sdk::PlantConstraint& pc : constraints) {
-    auto [it, fresh] = plant.emplace(pc.plant, std::make_pair(pc.first, pc.last));
-    if (!fresh) {
-      it->second.first = std::min(it->second.first, pc.first);
-      it->second.second = std::max(it->second.second, pc.last);
-    }
-  }
-  for (const sdk::PlantConstraint& pc : constraints) {
-    sdk::PlantTarget t;
-    t.constraint = pc;
-    const auto [first, last] = plant[pc.plant];
-    t.instant = (first + last) / 2;
-    const std::vector<Vec3> w = sdk::PointPositions(m, {pc.point.body}, {pc.point.local});
-    for (int f = pc.first; f <= pc.last; ++f) {
-      t.target.push_back(w[static_cast<size_t>(f)] + shift[static_cast<size_t>(t.instant)]);
-    }
-    c.targets.push_back(std::move(t));
-  }
-  return c;
+  return Warped(Generate(sdk::WalkVariant::kForward, o).motion, edit);
+}
+
+// The CMU capture (120 Hz, 31 joints), in metres (data/mocap/README.md).
+sdk::Motion Capture() {
+  sdk::MotionReadOptions options;
+  options.scale = 0.056444;
+  sdk::Result<sdk::Motion> m =
+      sdk::ReadMotion(std::string(CHOREO_DATA_DIR) + "/mocap/cmu_131_02.bvh", options);
+  EXPECT_TRUE(m.ok()) << m.status().message();
+  return m.ok() ? std::move(m).value() : sdk::Motion();
 }
 
 // ---- what the tests measure ----
 
-// The leg coordinates of each foot the targets use: hip, knee and ankle (foot, its parent, and
-// that one's parent on the walk skeleton and the CMU capture).
+// The leg joints of each foot: hip, knee and ankle (the foot, its parent and that one's parent,
+// on the walk skeleton and the CMU capture), with their coordinates and velocities.
 struct LegDofs {
-  std::set<int> q;                     // coordinates
-  std::map<char, std::vector<int>> v;  // velocities by side ('l', 'r')
+  std::set<int> q;                                  // coordinates
+  std::map<char, std::vector<std::vector<int>>> v;  // by side ('l', 'r'): per joint, velocities
 };
 
 LegDofs Legs(const sdk::CharacterModel& model) {
@@ -135,11 +117,14 @@ LegDofs Legs(const sdk::CharacterModel& model) {
     int b = model.FindBody(e.name);
     for (int k = 0; k < 3; ++k, b = model.bodies[static_cast<size_t>(b)].parent) {
       const sdk::JointType t = model.bodies[static_cast<size_t>(b)].joint.type;
-      for (int i = 0; i < sdk::JointNq(t); ++i)
+      for (int i = 0; i < sdk::JointNq(t); ++i) {
         out.q.insert(model.q_index[static_cast<size_t>(b)] + i);
-      for (int i = 0; i < sdk::JointNv(t); ++i) {
-        out.v[side].push_back(model.v_index[static_cast<size_t>(b)] + i);
       }
+      std::vector<int> joint;
+      for (int i = 0; i < sdk::JointNv(t); ++i) {
+        joint.push_back(model.v_index[static_cast<size_t>(b)] + i);
+      }
+      out.v[side].push_back(joint);
     }
   }
   return out;
@@ -167,21 +152,28 @@ std::vector<Eigen::VectorXd> SecondDifferences(const sdk::Motion& m) {
   return out;
 }
 
-// The four criteria of digest test 14 for one cleaned motion, per leg DOF, in degrees; the
+// The four criteria of digest test 14 for one cleaned motion, per leg joint, in degrees; the
 // absolute allowances (0.3°, 0.05°) scale with (30/fps)² and 30/fps, and frame windows with
 // fps/30, so one bound means the same at every rate.
 //
-// The plant-edge criterion is the digest's with a narrower window. The digest compares the step
-// |ΔD| across a plant's edge with twice the median step over the ±5 frames around it; but inside
-// a plant D is pinned by the targets, and where a leg is near full extension at heel strike or
-// toe-off D is steepest right at the edge and must turn round in the swing within a few frames,
-// so the ±5-frame median takes in the near-zero steps of that turn and even an ideal C¹ reset
-// (a Hermite cubic through the swing) fails it. A snap is a step out of line with its
-// neighbours, so the step is compared with the median of the two steps on either side of it
-// (±2 frames at 30 Hz, the edge's own step left out); the ±5-frame figure is still measured and
-// recorded (edge_ratio_5).
+// Two readings differ from the digest's text, which has Euler DOFs in mind:
+// - "Per leg DOF" is per joint. A ball joint's D is its rotation vector (q_edit ⊖ q_clean, in
+//   the child frame) and every |·| is that vector's norm, the energy the sum over its axes. Taken
+//   per axis, the bounds would depend on how the body's frame happens to be laid: on a circle a
+//   planted foot must counter-turn by Δs/R ≈ 14° about the vertical through each plant and turn
+//   back in the 0.4 s swing (≈ 1°/frame² at 30 Hz at the least), while the edit barely moves the
+//   ankle about that axis (max|Δ²q| 0.37°), so a per-axis bound of 0.3° fails any motion that
+//   meets the targets. The joint as a whole moves by 10°/frame² in the edit already.
+// - The plant-edge criterion compares the step |ΔD| across a plant's edge with the median of
+//   the two steps on either side of it (±2 frames at 30 Hz, the edge's own step left out)
+//   rather than the digest's ±5 frames. Inside a plant D is pinned by the targets, and where the
+//   leg is near full extension at heel strike or toe-off D is steepest right at the edge and
+//   turns round in the swing within a few frames; the ±5-frame median takes in the near-zero
+//   steps of that turn, so even an ideal C¹ reset (a Hermite cubic through the swing) fails it.
+//   A snap is a step out of line with its neighbours. The ±5-frame figure is still measured and
+//   recorded (edge_ratio_5).
 struct Smoothness {
-  double worst_d2_ratio = 0.0;  // max over DOFs of max|Δ²D| / max(0.5·max|Δ²q_edit|, 0.3°·s²)
+  double worst_d2_ratio = 0.0;  // max over joints of max|Δ²D| / max(0.5·max|Δ²q_edit|, 0.3°·s²)
   double worst_d2q_ratio = 0.0;   // max|Δ²q_clean| / (1.2·max|Δ²q_edit| + 0.3°·s²)
   double worst_edge_ratio = 0.0;  // |ΔD| at a plant edge / (2·median of ±2 steps + 0.05°·s)
   double edge_ratio_5 = 0.0;      // the same against the digest's ±5-frame median (informative)
@@ -202,6 +194,7 @@ Smoothness Measure(const Case& c, const sdk::Motion& clean) {
   const sdk::CharacterModel& model = *c.edited.model;
   const double fps = c.edited.fps, s = 30.0 / fps;
   const int n = static_cast<int>(c.edited.frame_count());
+  const auto at = [](int f) { return static_cast<size_t>(f); };
   const LegDofs legs = Legs(model);
   const std::vector<Eigen::VectorXd> D = Differences(clean, c.edited);
   const std::vector<Eigen::VectorXd> d2_edit = SecondDifferences(c.edited);
@@ -219,21 +212,27 @@ Smoothness Measure(const Case& c, const sdk::Motion& clean) {
   const int near = std::max(1, static_cast<int>(std::lround(2.0 / s)));
   const int wide = static_cast<int>(std::lround(5.0 / s));
   Smoothness out;
-  for (const auto& [side, vels] : legs.v) {
-    for (const int v : vels) {
-      const auto at = [](int f) { return static_cast<size_t>(f); };
-      std::vector<double> d(at(n)), dd(at(n), 0.0);  // D and ΔD (ΔD_f = D_f − D_{f−1})
-      double max_d = 0.0;
+  for (const auto& [side, joints] : legs.v) {
+    for (const std::vector<int>& joint : joints) {
+      const int k = static_cast<int>(joint.size());
+      // D and its steps ΔD_f = D_f − D_{f−1}, in degrees
+      std::vector<Eigen::VectorXd> d(at(n), Eigen::VectorXd(k)),
+          dd(at(n), Eigen::VectorXd::Zero(k));
+      Eigen::VectorXd e2(k), c2(k);
+      double max_d = 0.0, max_d2d = 0.0, max_d2e = 0.0, max_d2c = 0.0;
       for (int f = 0; f < n; ++f) {
-        d[at(f)] = D[at(f)][v] * kDeg;
-        max_d = std::max(max_d, std::fabs(d[at(f)]));
+        for (int i = 0; i < k; ++i) d[at(f)][i] = D[at(f)][joint[at(i)]] * kDeg;
+        max_d = std::max(max_d, d[at(f)].norm());
+        if (f > 0) dd[at(f)] = d[at(f)] - d[at(f - 1)];
       }
-      for (int f = 1; f < n; ++f) dd[at(f)] = d[at(f)] - d[at(f - 1)];
-      double max_d2d = 0.0, max_d2e = 0.0, max_d2c = 0.0;
       for (int f = 1; f + 1 < n; ++f) {
-        max_d2d = std::max(max_d2d, std::fabs(dd[at(f + 1)] - dd[at(f)]));
-        max_d2e = std::max(max_d2e, std::fabs(d2_edit[at(f)][v]) * kDeg);
-        max_d2c = std::max(max_d2c, std::fabs(d2_clean[at(f)][v]) * kDeg);
+        for (int i = 0; i < k; ++i) {
+          e2[i] = d2_edit[at(f)][joint[at(i)]] * kDeg;
+          c2[i] = d2_clean[at(f)][joint[at(i)]] * kDeg;
+        }
+        max_d2d = std::max(max_d2d, (dd[at(f + 1)] - dd[at(f)]).norm());
+        max_d2e = std::max(max_d2e, e2.norm());
+        max_d2c = std::max(max_d2c, c2.norm());
       }
       out.worst_d2_ratio =
           std::max(out.worst_d2_ratio, max_d2d / std::max(0.5 * max_d2e, 0.3 * s * s));
@@ -246,24 +245,26 @@ Smoothness Measure(const Case& c, const sdk::Motion& clean) {
           for (const int window : {near, wide}) {
             std::vector<double> around;
             for (int j = std::max(1, edge - window); j <= std::min(n - 1, edge + window); ++j) {
-              if (j != edge || window == wide) around.push_back(std::fabs(dd[at(j)]));
+              if (j != edge || window == wide) around.push_back(dd[at(j)].norm());
             }
-            const double ratio = std::fabs(dd[at(edge)]) / (2.0 * Median(around) + 0.05 * s);
+            const double ratio = dd[at(edge)].norm() / (2.0 * Median(around) + 0.05 * s);
             double& worst = window == near ? out.worst_edge_ratio : out.edge_ratio_5;
             worst = std::max(worst, ratio);
           }
         }
       }
       // the share of D's energy at or below 5 Hz (a discrete Fourier transform); a D that is
-      // zero up to rounding (a ball knee's two unbent axes, 1e-15°) has no spectrum to judge
+      // zero up to rounding has no spectrum to judge
       if (max_d < 1e-6) continue;
       double low = 0.0, total = 0.0;
-      for (int k = 0; k <= n / 2; ++k) {
-        std::complex<double> x = 0.0;
-        for (int f = 0; f < n; ++f) x += d[at(f)] * std::polar(1.0, -2.0 * kPi * k * f / n);
-        const double weight = (k == 0 || 2 * k == n) ? 1.0 : 2.0;  // the mirrored half
-        total += weight * std::norm(x);
-        if (k * fps / n <= 5.0) low += weight * std::norm(x);
+      for (int i = 0; i < k; ++i) {
+        for (int h = 0; h <= n / 2; ++h) {
+          std::complex<double> x = 0.0;
+          for (int f = 0; f < n; ++f) x += d[at(f)][i] * std::polar(1.0, -2.0 * kPi * h * f / n);
+          const double weight = (h == 0 || 2 * h == n) ? 1.0 : 2.0;  // the mirrored half
+          total += weight * std::norm(x);
+          if (h * fps / n <= 5.0) low += weight * std::norm(x);
+        }
       }
       out.worst_low_energy = std::min(out.worst_low_energy, low / total);
     }
@@ -288,14 +289,32 @@ int ChangedOutsideLegs(const sdk::Motion& a, const sdk::Motion& b) {
 
 // ---- tests ----
 
-class Rates : public ::testing::TestWithParam<double> {};
-INSTANTIATE_TEST_SUITE_P(Hz, Rates, ::testing::Values(30.0, 120.0),
-                         [](const auto& info) { return std::to_string(int(info.param)) + "Hz"; });
+// every figure of tests 13 and 14 for one case, printed so a run shows what was measured
+void Record(const std::string& prefix, double value) {
+  ::testing::Test::RecordProperty(prefix, std::to_string(value));
+}
 
-// digest test 13 (b): after PFIK+F every point is within 1 mm of its target and drifts by at
-// most 1 mm, and nothing but the legs and the root's height has moved
-TEST_P(Rates, StretchedWalkPlantsAreRestoredWithinAMillimetre) {
-  const Case c = StretchedWalk(GetParam());
+struct Params {
+  double fps;
+  Edit edit;
+};
+class Digest : public ::testing::TestWithParam<Params> {
+ protected:
+  Case Make() const { return WarpedWalk(GetParam().fps, GetParam().edit); }
+};
+INSTANTIATE_TEST_SUITE_P(
+    Walk, Digest,
+    ::testing::Values(Params{30.0, Edit::kCircle}, Params{30.0, Edit::kStretch},
+                      Params{120.0, Edit::kCircle}, Params{120.0, Edit::kStretch}),
+    [](const auto& info) {
+      return std::string(info.param.edit == Edit::kCircle ? "Circle" : "Stretch") +
+             std::to_string(int(info.param.fps)) + "Hz";
+    });
+
+// digest test 13: the edit makes the feet skate by a centimetre or more; after PFIK+F every
+// point is within 1 mm of its target and drifts by at most 1 mm, and nothing but the legs and
+// the root's height has moved
+void ExpectRestored(const Case& c, double* error_out = nullptr) {
   ASSERT_FALSE(c.targets.empty());
   CleanupReport before;
   MeasureTargets(c.edited, c.targets, before);
@@ -311,20 +330,26 @@ TEST_P(Rates, StretchedWalkPlantsAreRestoredWithinAMillimetre) {
   ASSERT_EQ(report.constraint_error.size(), c.targets.size());
   EXPECT_EQ(*std::max_element(report.constraint_error.begin(), report.constraint_error.end()),
             report.max_target_error);
-  // the report is what an independent measurement of the result finds
+  // the report is what an independent measurement of the result (full FK) finds
   CleanupReport after;
   MeasureTargets(clean.value(), c.targets, after);
   EXPECT_NEAR(after.max_target_error, report.max_target_error, 1e-12);
   EXPECT_NEAR(after.max_plant_drift, report.max_plant_drift, 1e-12);
-  RecordProperty("drift_before_mm", std::to_string(before.max_plant_drift * 1e3));
-  RecordProperty("error_after_mm", std::to_string(report.max_target_error * 1e3));
-  RecordProperty("levels", report.levels);
+  Record("drift_before_mm", before.max_plant_drift * 1e3);
+  Record("error_before_mm", before.max_target_error * 1e3);
+  Record("error_after_mm", report.max_target_error * 1e3);
+  Record("drift_after_mm", report.max_plant_drift * 1e3);
+  Record("root_lowering_mm", report.max_root_lowering * 1e3);
+  Record("levels", report.levels);
+  if (error_out) *error_out = report.max_target_error;
 }
+
+TEST_P(Digest, Test13PlantsAreRestoredWithinAMillimetre) { ExpectRestored(Make()); }
 
 // digest test 14: the PFIK+F result is smooth by all four criteria; plain per-frame IK, which
 // meets the targets just as well, snaps at the plant edges and fails (the negative control)
-TEST_P(Rates, PfikFilterIsSmoothAndPerFrameIkIsNot) {
-  const Case c = StretchedWalk(GetParam());
+TEST_P(Digest, Test14PfikFilterIsSmoothAndPerFrameIkIsNot) {
+  const Case c = Make();
   CleanupReport filtered, per_frame;
   sdk::Result<sdk::Motion> clean = Cleanup(c.edited, c.targets, {}, filtered);
   ASSERT_TRUE(clean.ok()) << clean.status().message();
@@ -341,14 +366,51 @@ TEST_P(Rates, PfikFilterIsSmoothAndPerFrameIkIsNot) {
   const Smoothness bad = Measure(c, snapped.value());
   EXPECT_FALSE(bad.Passes()) << "per-frame IK passed: Δ²D " << bad.worst_d2_ratio << ", edge "
                              << bad.worst_edge_ratio;
-  RecordProperty("pfikf_edge_ratio", std::to_string(good.worst_edge_ratio));
-  RecordProperty("pfikf_edge_ratio_5", std::to_string(good.edge_ratio_5));
-  RecordProperty("pfik_edge_ratio", std::to_string(bad.worst_edge_ratio));
+  for (const auto& [name, s] : {std::pair{"pfikf", good}, std::pair{"pfik", bad}}) {
+    Record(std::string(name) + "_d2D_ratio", s.worst_d2_ratio);
+    Record(std::string(name) + "_d2q_ratio", s.worst_d2q_ratio);
+    Record(std::string(name) + "_edge_ratio", s.worst_edge_ratio);
+    Record(std::string(name) + "_edge_ratio_5", s.edge_ratio_5);
+    Record(std::string(name) + "_below_5hz", s.worst_low_energy);
+  }
+}
+
+// test 13 (a) on the real capture: plants detected (sdk::DetectPlants), then the circle
+TEST(CleanupCapture, CmuWalkOntoACircleKeepsItsPlantsWithinAMillimetre) {
+  const sdk::Motion m = Capture();
+  ASSERT_GT(m.frame_count(), 1000u);
+  ExpectRestored(Warped(m, Edit::kCircle));
+}
+
+// a heel rise leaves the toe planted alone at the end of each stance: there the toe is placed
+// and the foot keeps its edited orientation, and the plants are met as well
+TEST(Cleanup, HeelRiseWalkPlantsAreRestoredToo) {
+  const Case c = WarpedWalk(30.0, Edit::kStretch, true);
+  int toe_only = 0;  // frames where a toe is constrained without its heel
+  for (const sdk::PlantTarget& t : c.targets) {
+    if (t.constraint.point.name.rfind("toe", 0) != 0) continue;
+    for (const sdk::PlantTarget& h : c.targets) {
+      if (h.constraint.plant == t.constraint.plant && &h != &t) {
+        toe_only += std::max(0, t.constraint.last - h.constraint.last);
+      }
+    }
+  }
+  ASSERT_GT(toe_only, 20);
+  CleanupReport report;
+  sdk::Result<sdk::Motion> clean = Cleanup(c.edited, c.targets, {}, report);
+  ASSERT_TRUE(clean.ok()) << clean.status().message();
+  EXPECT_LE(report.max_target_error, 1e-3);
+  EXPECT_LE(report.max_plant_drift, 1e-3);
+  EXPECT_EQ(ChangedOutsideLegs(clean.value(), c.edited), 0);
+  const Smoothness smooth = Measure(c, clean.value());
+  EXPECT_TRUE(smooth.Passes()) << "Δ²D " << smooth.worst_d2_ratio << ", Δ²q "
+                               << smooth.worst_d2q_ratio << ", edge " << smooth.worst_edge_ratio
+                               << ", below 5 Hz " << smooth.worst_low_energy;
 }
 
 // kNone returns the edited motion as it is, and measures it
 TEST(Cleanup, NoneReturnsTheInputAndMeasuresIt) {
-  const Case c = StretchedWalk(30.0);
+  const Case c = WarpedWalk(30.0, Edit::kStretch);
   CleanupOptions none;
   none.method = CleanupMethod::kNone;
   CleanupReport report;
@@ -361,7 +423,7 @@ TEST(Cleanup, NoneReturnsTheInputAndMeasuresIt) {
 
 // with targets where the feet already are, nothing moves: no level runs, no coordinate changes
 TEST(Cleanup, TargetsAlreadyMetLeaveTheMotionAlone) {
-  Case c = StretchedWalk(30.0);
+  Case c = WarpedWalk(30.0, Edit::kStretch);
   for (sdk::PlantTarget& t : c.targets) {
     const std::vector<Vec3> w =
         sdk::PointPositions(c.original, {t.constraint.point.body}, {t.constraint.point.local});
@@ -383,7 +445,7 @@ TEST(Cleanup, TargetsAlreadyMetLeaveTheMotionAlone) {
 // a plant the leg cannot reach, moved 0.6 m sideways, is reported point by point with a frame;
 // the root is lowered for it, and the other plants are still met
 TEST(Cleanup, AnUnreachablePlantIsWarnedAbout) {
-  Case c = StretchedWalk(30.0);
+  Case c = WarpedWalk(30.0, Edit::kStretch);
   const int plant = c.targets[2].constraint.plant;
   std::set<size_t> moved;
   for (size_t t = 0; t < c.targets.size(); ++t) {
@@ -414,7 +476,7 @@ TEST(Cleanup, AnUnreachablePlantIsWarnedAbout) {
 }
 
 TEST(Cleanup, BadTargetsAreRejectedNamingPointFrameAndValue) {
-  const Case c = StretchedWalk(30.0);
+  const Case c = WarpedWalk(30.0, Edit::kStretch);
   CleanupReport report;
   {
     std::vector<sdk::PlantTarget> t = c.targets;
