@@ -8,8 +8,10 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <cstdio>
 #include <cstring>
 #include <map>
+#include <memory>
 #include <set>
 #include <string>
 #include <vector>
@@ -291,7 +293,9 @@ int ChangedOutsideLegs(const sdk::Motion& a, const sdk::Motion& b) {
 
 // every figure of tests 13 and 14 for one case, printed so a run shows what was measured
 void Record(const std::string& prefix, double value) {
-  ::testing::Test::RecordProperty(prefix, std::to_string(value));
+  char text[32];
+  std::snprintf(text, sizeof(text), "%.4g", value);
+  ::testing::Test::RecordProperty(prefix, text);
 }
 
 struct Params {
@@ -406,6 +410,65 @@ TEST(Cleanup, HeelRiseWalkPlantsAreRestoredToo) {
   EXPECT_TRUE(smooth.Passes()) << "Δ²D " << smooth.worst_d2_ratio << ", Δ²q "
                                << smooth.worst_d2q_ratio << ", edge " << smooth.worst_edge_ratio
                                << ", below 5 Hz " << smooth.worst_low_energy;
+}
+
+// The built-in human has a revolute knee and a two-axis ankle on a massless link, so its legs go
+// to the least-squares solver rather than the closed form: a crouch whose root is moved 2 cm
+// forward and 1 cm down gets its feet back onto where they stood, legs only.
+TEST(Cleanup, HumanLegsWithTwoAxisAnklesAreSolvedToo) {
+  sdk::Result<sdk::CharacterModel> human = sdk::BuiltinCharacter("human");
+  ASSERT_TRUE(human.ok()) << human.status().message();
+  const auto model = std::make_shared<const sdk::CharacterModel>(std::move(human).value());
+  sdk::Motion crouch(model, 30.0, 40);
+  for (size_t f = 0; f < crouch.frame_count(); ++f) {
+    double* q = crouch.frame(f);
+    for (const char* knee : {"shank_l", "shank_r"}) {
+      q[model->q_index[static_cast<size_t>(model->FindBody(knee))]] = 0.5;  // rad of flexion
+    }
+    q[2] -= 0.05;  // the root lower, so the bent legs stand about where they did
+  }
+  sdk::Result<std::vector<sdk::PlantEffector>> feet = sdk::DefaultFeet(*model);
+  ASSERT_TRUE(feet.ok()) << feet.status().message();
+  std::vector<sdk::PlantTarget> targets;
+  for (const sdk::PlantEffector& foot : feet.value()) {
+    for (const sdk::PlantPoint& point : foot.points) {
+      sdk::PlantTarget t;
+      t.constraint = {point, 5, 34, static_cast<int>(targets.size()) / 2, false};
+      t.instant = 20;
+      const std::vector<Vec3> w = sdk::PointPositions(crouch, {point.body}, {point.local});
+      for (int f = 5; f <= 34; ++f) t.target.push_back(w[static_cast<size_t>(f)]);
+      targets.push_back(std::move(t));
+    }
+  }
+  sdk::Motion moved = crouch;
+  for (size_t f = 0; f < moved.frame_count(); ++f) {
+    moved.frame(f)[0] += 0.02;
+    moved.frame(f)[2] -= 0.01;
+  }
+  CleanupReport before, report;
+  MeasureTargets(moved, targets, before);
+  ASSERT_GE(before.max_target_error, 0.02);
+  sdk::Result<sdk::Motion> clean = Cleanup(moved, targets, {}, report);
+  ASSERT_TRUE(clean.ok()) << clean.status().message();
+  EXPECT_LE(report.max_target_error, 1e-3);
+  EXPECT_LE(report.max_plant_drift, 1e-3);
+  EXPECT_TRUE(report.warnings.empty()) << report.warnings.front();
+  // the hips, knees and ankles moved; nothing else did
+  std::set<int> legs;
+  for (const char* body : {"thigh_l", "shank_l", "ankle_l_link", "foot_l", "thigh_r", "shank_r",
+                           "ankle_r_link", "foot_r"}) {
+    const int b = model->FindBody(body);
+    ASSERT_GE(b, 0) << body;
+    const int n = sdk::JointNq(model->bodies[static_cast<size_t>(b)].joint.type);
+    for (int k = 0; k < n; ++k) legs.insert(model->q_index[static_cast<size_t>(b)] + k);
+  }
+  int changed = 0;
+  for (size_t f = 0; f < moved.frame_count(); ++f) {
+    for (int k = 0; k < moved.nq(); ++k) {
+      if (!legs.count(k) && k != 2 && clean->frame(f)[k] != moved.frame(f)[k]) ++changed;
+    }
+  }
+  EXPECT_EQ(changed, 0);
 }
 
 // kNone returns the edited motion as it is, and measures it
