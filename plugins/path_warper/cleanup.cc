@@ -92,14 +92,14 @@ void StepPose(const Body& body, const Eigen::Matrix3d& orientation, const double
   }
 }
 
-// Poses of the bodies of `path` (each the parent of the next) into `out`, one per body: from
-// entry `from` on, the earlier ones being already right; the first body's parent at `start`
-// (the world by default). `orient` holds every body's orientation as a matrix.
+// Poses of the bodies of `path` (each the parent of the next) into `out`, one per body, the
+// first body's parent at `start` (the world by default). `orient` holds every body's orientation
+// as a matrix.
 void WalkPath(const CharacterModel& model, const std::vector<Eigen::Matrix3d>& orient,
               const std::vector<int>& path, const double* q, std::vector<Pose<double>>& out,
-              size_t from = 0, const Pose<double>& start = {}) {
+              const Pose<double>& start = {}) {
   out.resize(path.size());
-  for (size_t k = from; k < path.size(); ++k) {
+  for (size_t k = 0; k < path.size(); ++k) {
     const size_t b = static_cast<size_t>(path[k]);
     StepPose(model.bodies[b], orient[b], q + model.q_index[b], k == 0 ? start : out[k - 1], out[k]);
   }
@@ -535,7 +535,7 @@ void Solver::FootGoal(const Leg& leg, size_t i, const Pose<double>& foot, Eigen:
 
 bool Solver::SolveFrame(const Leg& leg, size_t i, double* q) {
   const CharacterModel& m = model_;
-  WalkPath(m, orient_, leg.bodies, q, poses_, 0, leg.base[i]);
+  WalkPath(m, orient_, leg.bodies, q, poses_, leg.base[i]);
   Eigen::Matrix3d R;
   Eigen::Vector3d p;
   FootGoal(leg, i, poses_.back(), R, p);
@@ -544,7 +544,7 @@ bool Solver::SolveFrame(const Leg& leg, size_t i, double* q) {
     // ankle joint turns the foot to its goal orientation
     const Eigen::Vector3d pole = poses_[leg.knee_at].p;
     const sdk::TwoBoneReport rep = sdk::SolveTwoBone(m, leg.chain, p, pole, q);
-    WalkPath(m, orient_, leg.bodies, q, poses_, 0, leg.base[i]);
+    WalkPath(m, orient_, leg.bodies, q, poses_, leg.base[i]);
     const Eigen::Matrix3d R0 = poses_[leg.knee_at].R * orient_[static_cast<size_t>(leg.foot)];
     Eigen::Quaterniond local(R0.transpose() * R);
     local.normalize();
@@ -741,7 +741,7 @@ void Solver::Positions(const std::vector<double>& q) {
   for (const Leg& leg : legs_) {
     for (size_t i = 0; i < leg.frames.size(); ++i) {
       WalkPath(model_, orient_, leg.bodies, q.data() + static_cast<size_t>(leg.frames[i]) * nq_,
-               poses_, 0, leg.base[i]);
+               poses_, leg.base[i]);
       const Pose<double>& foot = poses_.back();
       for (size_t x = leg.start[i]; x < leg.start[i + 1]; ++x) {
         const Entry& en = leg.entries[x];
