@@ -61,10 +61,10 @@ Case Warped(const sdk::Motion& motion, Edit edit) {
   const sdk::PathFrames& frames = warper->initial_frames();
   const Eigen::Vector2d p0 = frames.point.front();
   sdk::PathWarpOptions options;
-  sdk::Result<sdk::Path> path = warper->initial_path();
+  sdk::Result<sdk::PathCurve> path = warper->initial_path();
   if (edit == Edit::kCircle) {
     options.timing = sdk::PathWarpOptions::Timing::kArcLength;
-    path = sdk::Path::Arc(p0, frames.heading.front(), 3.0, 2.0 * kPi);
+    path = sdk::PathCurve::Arc(p0, frames.heading.front(), 3.0, 2.0 * kPi);
   } else {
     const Eigen::Vector2d d = (frames.point.back() - p0).normalized();
     const Eigen::Matrix2d stretch = Eigen::Matrix2d::Identity() + 0.1 * d * d.transpose();
