@@ -471,6 +471,23 @@ TEST(Cleanup, HumanLegsWithTwoAxisAnklesAreSolvedToo) {
   EXPECT_EQ(changed, 0);
 }
 
+// The BVH's own joints (euler3 legs, a free_euler root whose frame is turned into the Z-up world)
+// go to the least-squares leg solver; the plants are met as on quaternion joints.
+TEST(Cleanup, EulerJointWalkPlantsAreRestoredToo) {
+  sdk::WalkOptions o;
+  o.quaternions = false;
+  const Case c = Warped(Generate(sdk::WalkVariant::kForward, o).motion, Edit::kStretch);
+  ASSERT_EQ(c.edited.model->bodies[0].joint.type, sdk::JointType::kFreeEuler);
+  CleanupReport before, report;
+  MeasureTargets(c.edited, c.targets, before);
+  ASSERT_GE(before.max_plant_drift, 0.01);
+  sdk::Result<sdk::Motion> clean = Cleanup(c.edited, c.targets, {}, report);
+  ASSERT_TRUE(clean.ok()) << clean.status().message();
+  EXPECT_LE(report.max_target_error, 1e-3);
+  EXPECT_LE(report.max_plant_drift, 1e-3);
+  EXPECT_TRUE(report.warnings.empty()) << report.warnings.front();
+}
+
 // kNone returns the edited motion as it is, and measures it
 TEST(Cleanup, NoneReturnsTheInputAndMeasuresIt) {
   const Case c = WarpedWalk(30.0, Edit::kStretch);
