@@ -945,7 +945,9 @@ Result<std::vector<PlantTarget>> PlantTargets(const Motion& original,
     }
   }
   std::vector<PlantTarget> out(constraints.size());
-  Kinematics<double> kin;
+  // which constraints each frame serves, so that a frame's forward kinematics runs once for all
+  // of them (a plant's heel and toe share their frames)
+  std::vector<std::vector<size_t>> at_frame(n);
   for (size_t k = 0; k < constraints.size(); ++k) {
     const PlantConstraint& c = constraints[k];
     const auto [first, last] = span[c.plant];
@@ -955,10 +957,17 @@ Result<std::vector<PlantTarget>> PlantTargets(const Motion& original,
                 : instant == PlantInstant::kEnd ? last
                                                 : (first + last) / 2;
     t.target.resize(static_cast<size_t>(c.last - c.first + 1));
-    for (int i = c.first; i <= c.last; ++i) {
-      ForwardKinematics(*original.model, original.frame(static_cast<size_t>(i)), kin);
+    for (int i = c.first; i <= c.last; ++i) at_frame[static_cast<size_t>(i)].push_back(k);
+  }
+  Kinematics<double> kin;
+  for (size_t i = 0; i < n; ++i) {
+    if (at_frame[i].empty()) continue;
+    ForwardKinematics(*original.model, original.frame(i), kin);
+    for (size_t k : at_frame[i]) {
+      const PlantConstraint& c = constraints[k];
+      PlantTarget& t = out[k];
       const Vector3d w = PointPosition(kin, c.point.body, c.point.local);
-      t.target[static_cast<size_t>(i - c.first)] =
+      t.target[i - static_cast<size_t>(c.first)] =
           c.absolute ? w : transforms[static_cast<size_t>(t.instant)].Apply(w);
     }
   }
