@@ -33,6 +33,8 @@ constexpr double kEaseFrames = 3.0;
 // the fit's ridge toward 0, relative to the mean diagonal of BᵀB, so it means the same at any
 // frame rate and knot spacing
 constexpr double kRidge = 1e-3;
+// m: targets this close are met already; no solve runs (far below any tolerance, above rounding)
+constexpr double kAlreadyMet = 1e-12;
 
 std::string Mm(double metres) {
   char text[32];
@@ -826,6 +828,11 @@ sdk::Result<sdk::Motion> Cleanup(const sdk::Motion& edited,
     return edited;
   }
 
+  // targets the motion already meets (an identity edit) leave it bit for bit as it is
+  if (solver.MaxError(edited.q) <= kAlreadyMet) {
+    solver.Measure(edited.q, report);
+    return edited;
+  }
   sdk::Motion out = edited;
   std::vector<double>& q = out.q;
   solver.LowerRoot(q, report);

@@ -52,11 +52,10 @@ class WarpFilter(unittest.TestCase):
         self.assertLessEqual(np.abs(out.q[:, :3] - self.walk.q[:, :3]).max(), 1e-9)
         np.testing.assert_array_equal(out.q[:, 3:], self.walk.q[:, 3:])
         self.assertLessEqual(report["values"]["max_target_error_before"], 1e-9)
-        # the default cleanup finds the targets met; it re-solves the legs at the constrained
-        # frames, which moves their coordinates by rounding only
+        # the default cleanup finds the targets met and leaves the joints as they are
         out, report = warp(self.walk)
         self.assertLessEqual(np.abs(out.q[:, :3] - self.walk.q[:, :3]).max(), 1e-9)
-        self.assertLessEqual(np.abs(out.q[:, 3:] - self.walk.q[:, 3:]).max(), 1e-12)
+        np.testing.assert_array_equal(out.q[:, 3:], self.walk.q[:, 3:])
         self.assertEqual(report["values"]["max_root_lowering"], 0.0)
 
     def check_report(self, out, report):
