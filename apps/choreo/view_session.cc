@@ -88,12 +88,34 @@ sdk::Result<std::vector<double>> ViewSession::ReadProbe(const std::string& objec
   return v.value().data;
 }
 
-bool ViewSession::Pick(const sdk::PickRay& ray) {
+bool ViewSession::Pick(const sdk::PickEvent& event) {
   const auto objects = world_.Objects();
+  // moves and the release belong to the object that took the press, and to nobody else
+  if (event.kind == sdk::PickKind::kMove || event.kind == sdk::PickKind::kRelease) {
+    if (drag_owner_ < 0) return false;
+    const uint32_t owner = static_cast<uint32_t>(drag_owner_);
+    world_.ObjectAt(owner)->As<sdk::PickTarget>()->OnPickEvent(event);
+    if (event.kind == sdk::PickKind::kRelease) {
+      drag_owner_ = -1;
+      status_ = "drag: '" + objects[owner].name + "' released";
+    }
+    return true;
+  }
+  // a press while a drag is held (a lost release): the old owner hears its drag end first
+  if (event.kind == sdk::PickKind::kPress && drag_owner_ >= 0) {
+    Pick({sdk::PickKind::kRelease, event.ray});
+  }
+  // a click or a press: offered to every object that takes picks, whatever its kind, in order
   for (uint32_t i = 0; i < objects.size(); ++i) {
-    if (objects[i].kind != CHOREO_KIND_ENVIRONMENT) continue;
     auto* target = world_.ObjectAt(i)->As<sdk::PickTarget>();
-    if (target && target->OnPick(ray)) return true;
+    if (!target || !target->OnPickEvent(event)) continue;
+    if (event.kind == sdk::PickKind::kPress) {
+      drag_owner_ = static_cast<int>(i);
+      status_ = "drag: '" + objects[i].name + "' took the press";
+    } else {
+      status_ = "pick: '" + objects[i].name + "' took the click (applied at the next step)";
+    }
+    return true;
   }
   return false;
 }

@@ -27,7 +27,7 @@ class ViewSession final : public sdk::ViewerSession {
   sdk::Result<sdk::Value> GetParam(const std::string& object, const std::string& name) override;
   sdk::Status SetParam(const std::string& object, const std::string& name, const sdk::Value& value) override;
   sdk::Result<std::vector<double>> ReadProbe(const std::string& object, const std::string& probe) override;
-  bool Pick(const sdk::PickRay& ray) override;
+  bool Pick(const sdk::PickEvent& event) override;
   std::string StatusLine() const override { return status_; }
 
  private:
@@ -36,6 +36,7 @@ class ViewSession final : public sdk::ViewerSession {
   std::vector<std::string> history_;  // snapshot per frame
   int current_ = 0;
   std::string status_;
+  int drag_owner_ = -1;  // world index of the object that took the last press, until its release
 };
 
 }  // namespace choreo::app

@@ -354,6 +354,7 @@ class ViewerWindow {
       expand_.insert(key);
     }
     edits_ = SplitList(std::getenv("CHOREO_VIEWER_EDITS"), ';');
+    logged_probes_ = SplitList(std::getenv("CHOREO_VIEWER_PROBES"), ';');
     glfwGetCursorPos(window_, &last_x_, &last_y_);
     glfwSetWindowUserPointer(window_, this);
     InstallCallbacks();
@@ -375,6 +376,7 @@ class ViewerWindow {
   void OnMouseButton(int button, int action, int mods);
   void OnCursor(double x, double y);
   void OnScroll(double dy);
+  bool SendPick(sdk::PickKind kind);
 
   void TogglePlay() { playing_ = !playing_; }
   void StepOnce();
@@ -391,8 +393,9 @@ class ViewerWindow {
   void Labels(const sdk::DrawList& draw, const sdk::Camera& camera);
   void Screenshot(int width, int height);
   std::optional<glm::dvec3> CenterOfMass(const std::string& object);
+  std::string ProbeFields();
   void LogFrame(int current, int count, double time, double frame_ms, double step_ms,
-                const std::optional<glm::dvec3>& com, bool was_playing);
+                const std::optional<glm::dvec3>& com, const std::string& probes, bool was_playing);
 
   sdk::ViewerSession& session_;
   const sdk::ViewerOptions& options_;
@@ -412,8 +415,10 @@ class ViewerWindow {
   int drag_button_ = -1;
   double drag_distance_ = 0.0;
   bool shift_ = false;
+  bool drag_taken_ = false;  // an object took the left press: the drag is its, not the camera's
   int frames_drawn_ = 0;
-  int picks_ = 0;  // clicks offered to the world, for the log
+  int picks_ = 0;        // clicks offered to the world, for the log
+  int drag_events_ = 0;  // presses, moves and releases an object took, for the log
   double frame_ms_ = 0.0;
   std::FILE* log_ = nullptr;
   sdk::DrawList draw_;
@@ -423,6 +428,8 @@ class ViewerWindow {
   std::set<std::string> expand_;
   std::vector<std::string> edits_;
   size_t next_edit_ = 0;
+  // "object.probe" read-outs written to the log each frame (CHOREO_VIEWER_PROBES)
+  std::vector<std::string> logged_probes_;
 };
 
 void ViewerWindow::InstallCallbacks() {
@@ -488,6 +495,16 @@ void ViewerWindow::OnKey(int key, int action, int mods) {
   }
 }
 
+bool ViewerWindow::SendPick(sdk::PickKind kind) {
+  // the ray through the cursor as the events left it
+  int width = 0, height = 0;
+  glfwGetWindowSize(window_, &width, &height);
+  sdk::PickEvent event{kind, RayThroughPixel(camera_.camera(), last_x_, last_y_, width, height)};
+  event.ray.button = 0;
+  event.ray.shift = shift_;
+  return session_.Pick(event);
+}
+
 void ViewerWindow::OnMouseButton(int button, int action, int mods) {
   if (action == GLFW_PRESS) {
     // a press over a panel belongs to the panel, and so does the drag that follows
@@ -495,20 +512,27 @@ void ViewerWindow::OnMouseButton(int button, int action, int mods) {
     drag_button_ = button;
     drag_distance_ = 0.0;
     shift_ = (mods & GLFW_MOD_SHIFT) != 0;
+    // the pick gesture's press goes to the world first: an object that takes it owns the drag
+    drag_taken_ = button == GLFW_MOUSE_BUTTON_LEFT && SendPick(sdk::PickKind::kPress);
+    if (drag_taken_) {
+      ++drag_events_;
+      message_ = "dragging: the object that took the press follows the pointer";
+    }
     return;
   }
   if (action != GLFW_RELEASE || button != drag_button_) return;
   drag_button_ = -1;
+  if (drag_taken_) {
+    drag_taken_ = false;
+    if (SendPick(sdk::PickKind::kRelease)) ++drag_events_;
+    message_ = "drag released";
+    return;
+  }
   if (button != GLFW_MOUSE_BUTTON_LEFT || drag_distance_ > kClickSlop) return;
-  // a click that did not drag: offer the ray through the cursor to the world
-  int width = 0, height = 0;
-  glfwGetWindowSize(window_, &width, &height);
-  sdk::PickRay ray = RayThroughPixel(camera_.camera(), last_x_, last_y_, width, height);
-  ray.button = 0;
-  ray.shift = shift_;
+  // a click that did not drag, where no object took the press: offered to the world as a click
   ++picks_;
-  message_ =
-      session_.Pick(ray) ? "pick taken (applied at the next step)" : "no object takes picks here";
+  message_ = SendPick(sdk::PickKind::kClick) ? "pick taken (applied at the next step)"
+                                             : "no object takes picks here";
 }
 
 void ViewerWindow::OnCursor(double x, double y) {
@@ -519,6 +543,11 @@ void ViewerWindow::OnCursor(double x, double y) {
   last_y_ = y;
   if (drag_button_ < 0) return;
   drag_distance_ += std::hypot(dx, dy);
+  // a drag an object owns: every move is its, the camera stays put
+  if (drag_taken_) {
+    if (SendPick(sdk::PickKind::kMove)) ++drag_events_;
+    return;
+  }
   // small jitters of a click neither orbit nor pan
   if (drag_distance_ <= kClickSlop) return;
   int width = 0, height = 0;
@@ -612,7 +641,8 @@ void ViewerWindow::PlaybackPanel(const DrawCounts& counts) {
   ImGui::TextDisabled("Space play/pause   Right step   Left back");
   ImGui::TextDisabled("Home first   End newest   S screenshot");
   ImGui::TextDisabled("R reset camera   Esc quit");
-  ImGui::TextDisabled("drag: left orbit, right pan   wheel zoom   click pick");
+  ImGui::TextDisabled("drag: left orbit (or drag what takes it)");
+  ImGui::TextDisabled("right pan   wheel zoom   click pick");
   ImGui::End();
 }
 
@@ -864,8 +894,27 @@ void ViewerWindow::Screenshot(int width, int height) {
   std::fprintf(stderr, "choreo view: %s\n", message_.c_str());
 }
 
+std::string ViewerWindow::ProbeFields() {
+  // " object.probe=v0,v1,..." per logged probe, 17 digits, so a test can read exact values
+  std::string out;
+  char number[32];
+  for (const std::string& key : logged_probes_) {
+    const size_t dot = key.find('.');
+    out += " " + key + "=";
+    if (dot == std::string::npos) continue;
+    auto values = session_.ReadProbe(key.substr(0, dot), key.substr(dot + 1));
+    if (!values.ok()) continue;
+    for (size_t i = 0; i < values.value().size(); ++i) {
+      std::snprintf(number, sizeof number, "%s%.17g", i ? "," : "", values.value()[i]);
+      out += number;
+    }
+  }
+  return out;
+}
+
 void ViewerWindow::LogFrame(int current, int count, double time, double frame_ms, double step_ms,
-                            const std::optional<glm::dvec3>& com, bool was_playing) {
+                            const std::optional<glm::dvec3>& com, const std::string& probes,
+                            bool was_playing) {
   if (!log_) return;
   std::fprintf(log_, "frame=%d playing=%d current=%d count=%d time=%.17g", frames_drawn_,
                was_playing ? 1 : 0, current, count, time);
@@ -873,7 +922,10 @@ void ViewerWindow::LogFrame(int current, int count, double time, double frame_ms
   const sdk::Camera c = camera_.camera();
   std::fprintf(log_, " eye=%.17g,%.17g,%.17g target=%.17g,%.17g,%.17g picks=%d", c.eye.x, c.eye.y,
                c.eye.z, c.target.x, c.target.y, c.target.z, picks_);
-  std::fprintf(log_, " refusals=%zu ms=%.3f step_ms=%.3f\n", refusals_.size(), frame_ms, step_ms);
+  std::fprintf(log_, " up=%.17g,%.17g,%.17g fov=%.17g", c.up.x, c.up.y, c.up.z, c.vertical_fov);
+  std::fprintf(log_, " drag_events=%d dragging=%d", drag_events_, drag_taken_ ? 1 : 0);
+  std::fprintf(log_, " refusals=%zu ms=%.3f step_ms=%.3f%s\n", refusals_.size(), frame_ms, step_ms,
+               probes.c_str());
   // the tests read the log while the window runs
   std::fflush(log_);
 }
@@ -917,6 +969,7 @@ sdk::Status ViewerWindow::Loop() {
     const int shown_count = session_.FrameCount();
     const double shown_time = session_.Time();
     const std::optional<glm::dvec3> com = log_ ? CenterOfMass(com_object_) : std::nullopt;
+    const std::string probes = log_ ? ProbeFields() : std::string();
     // playing: the world moves on by `speed_` steps per drawn frame; a fault pauses it
     const auto step_start = Clock::now();
     if (playing_) {
@@ -927,7 +980,7 @@ sdk::Status ViewerWindow::Loop() {
     const double step_ms = std::chrono::duration<double, std::milli>(now - step_start).count();
     frame_ms_ = std::chrono::duration<double, std::milli>(now - frame_start).count();
     frame_start = now;
-    LogFrame(shown_frame, shown_count, shown_time, frame_ms_, step_ms, com, was_playing);
+    LogFrame(shown_frame, shown_count, shown_time, frame_ms_, step_ms, com, probes, was_playing);
     if (options_.max_frames > 0 && frames_drawn_ >= options_.max_frames) break;
   }
   return sdk::Status::Ok();

@@ -4,7 +4,9 @@ viewer's log (CHOREO_VIEWER_LOG, one line per drawn frame) tells what happened: 
 playback, Right steps once, Left and Home scrub back and restore earlier states exactly (the centre
 of mass printed with 17 digits matches the one logged when that frame was first shown), S writes a
 screenshot that shows the scene, Escape closes the window; drags orbit and pan, the wheel zooms and
-a click picks, but not over a panel; a faulting world pauses on its last good frame; --frames
+a click picks, but not over a panel; a press that an object takes (a test controller's disc) makes
+the drag that object's: it hears the press, every move and the release with the rays through the
+pointer, and the camera stays put, while a drag that starts elsewhere orbits; a faulting world pauses on its last good frame; --frames
 closes the window by itself; a LIVE record list (the antagonistic actuator's animation) is drawn as
 a tree of records, and edits made through the widgets' code (CHOREO_VIEWER_EDITS) add, change and
 remove records, with the kernel's refusal shown under the list. Skipped where Xvfb or xdotool is
@@ -70,6 +72,43 @@ def vector(text):
 def camera(line):
     """(eye, target, picks offered so far) of one log line."""
     return vector(line["eye"]), vector(line["target"]), int(line["picks"])
+
+
+def pinhole(line):
+    """(eye, forward, right, up, tan of half the vertical field of view) of one log line's camera,
+    the pinhole model the viewer draws with and casts pick rays through."""
+    eye, target, up = vector(line["eye"]), vector(line["target"]), vector(line["up"])
+    forward = (target - eye) / np.linalg.norm(target - eye)
+    right = np.cross(forward, up)
+    right /= np.linalg.norm(right)
+    return eye, forward, right, np.cross(right, forward), np.tan(0.5 * float(line["fov"]))
+
+
+def ground_under_pixel(line, x, y, width, height):
+    """Where the ray through window pixel (x, y) meets the ground plane z = 0 (x, y)."""
+    eye, forward, right, up, half_h = pinhole(line)
+    half_w = half_h * width / height
+    d = forward + (2.0 * x / width - 1.0) * half_w * right + (1.0 - 2.0 * y / height) * half_h * up
+    t = -eye[2] / d[2]
+    return (eye + t * d)[:2]
+
+
+def pixel_of(line, point, width, height):
+    """The window pixel (x, y) where a world point is drawn."""
+    eye, forward, right, up, half_h = pinhole(line)
+    half_w = half_h * width / height
+    d = np.asarray(point, dtype=np.float64) - eye
+    depth = d @ forward
+    return (0.5 * (d @ right / depth / half_w + 1.0) * width,
+            0.5 * (1.0 - d @ up / depth / half_h) * height)
+
+
+# a controller that takes drags on a disc at (0.8, 0.3), radius 0.4 m, and records what it hears
+DRAG_PAD = """import choreo
+world = choreo.World(dt=0.01)
+world.add("choreo_test.drag.pad", name="pad", center=(0.8, 0.3), radius=0.4)
+world.run(until=100.0)
+"""
 
 
 class VirtualDisplay:
@@ -319,6 +358,63 @@ class ViewerTest(TempDirMixin, unittest.TestCase):
         np.testing.assert_array_equal(eye4, eye3)
         np.testing.assert_array_equal(target4, target3)
         self.assertEqual(picks4, picks0 + 1)
+        self.key("Escape")
+        self.assertEqual(self.proc.wait(timeout=WAIT), 0, self.diagnostics())
+
+    def test_a_press_an_object_takes_drags_it_and_leaves_the_camera_alone(self):
+        scene = os.path.join(self.tmp, "drag_pad.py")
+        with open(scene, "w") as f:
+            f.write(DRAG_PAD)
+        width, height = 1024, 600
+        self.start("--frames", "100000", scene=scene, size=f"{width}x{height}",
+                   CHOREO_PLUGIN_PATH=os.path.join(BUILD_DIR, "test_plugins", "drag.so"),
+                   CHOREO_VIEWER_PROBES="pad.events;pad.press_point;pad.last_point")
+        self.wait_for("three frames", lambda l: len(l) >= 3)
+        window = self.xdotool("search", "--sync", "--name", "^choreo view").split()[0]
+        start = self.wait_frames(1)[-1]
+
+        def events(line):  # clicks, presses, moves, releases the pad heard
+            return vector(line["pad.events"]).astype(int).tolist()
+
+        self.assertEqual(events(start), [0, 0, 0, 0])
+        # a press on the pad's centre, three moves of 30 px to the right, a release
+        px, py = (round(v) for v in pixel_of(start, (0.8, 0.3, 0.0), width, height))
+        self.assertTrue(400 < px < 640 and 100 < py < 560, f"the pad is drawn at {px}, {py}, "
+                        "not between the panels" + self.diagnostics())
+        self.xdotool("mousemove", "--window", window, str(px), str(py))
+        self.wait_frames(2)
+        self.drag("1", (30, 0), (30, 0), (30, 0))
+        lines = self.wait_for("the drag's release", lambda l: events(l[-1])[3] == 1)
+        end = lines[-1]
+        clicks, presses, moves, releases = events(end)
+        self.assertEqual((clicks, presses, releases), (0, 1, 1), self.diagnostics())
+        self.assertGreaterEqual(moves, 3, "every pointer move goes to the owner")
+        self.assertEqual(int(end["drag_events"]), presses + moves + releases)
+        self.assertEqual(end["dragging"], "0")
+        # the camera did not orbit: the drag was the pad's
+        np.testing.assert_array_equal(vector(end["eye"]), vector(start["eye"]))
+        self.assertEqual(int(end["picks"]), 0, "a drag is not a click")
+        # the press and the release carried the rays through the pixels under the pointer: one
+        # pixel on the ground here is a few millimetres, so 1e-6 m leaves only rounding
+        np.testing.assert_allclose(vector(end["pad.press_point"]),
+                                   ground_under_pixel(start, px, py, width, height), atol=1e-6)
+        np.testing.assert_allclose(vector(end["pad.last_point"]),
+                                   ground_under_pixel(start, px + 90, py, width, height), atol=1e-6)
+
+        # a drag that starts off the pad (over the sky) is declined there and orbits the camera
+        self.xdotool("mousemove", "--window", window, "530", "40")
+        self.wait_frames(2)
+        self.drag("1", (20, 0), (20, 0), (20, 0))
+        lines = self.wait_for("the orbit",
+                              lambda l: vector(l[-1]["eye"]).tolist() != vector(end["eye"]).tolist())
+        orbit = lines[-1]
+        self.assertEqual(events(orbit), [0, 2, moves, 1], "the pad heard the press only")
+        self.assertEqual(int(orbit["drag_events"]), int(end["drag_events"]))
+        # a click that no object takes as a press is offered as a click: the pad hears it
+        self.xdotool("click", "1")
+        lines = self.wait_for("the click", lambda l: int(l[-1]["picks"]) == 1)
+        self.wait_frames(1)
+        self.assertEqual(events(self.wait_frames(1)[-1]), [1, 3, moves, 1])
         self.key("Escape")
         self.assertEqual(self.proc.wait(timeout=WAIT), 0, self.diagnostics())
 

@@ -99,3 +99,16 @@ add_dependencies(choreo_unit_tests choreo_test_plugins choreo_integrators choreo
   choreo_environments choreo_header_self_test)
 gtest_discover_tests(choreo_unit_tests TEST_PREFIX "core." PROPERTIES LABELS unit
   DISCOVERY_TIMEOUT 60)
+
+# the host app's view session (pick and drag routing), over in-process objects
+if(TARGET choreo_app)
+  find_package(PNG REQUIRED)
+  add_executable(choreo_app_tests app/view_session_test.cc
+    ${PROJECT_SOURCE_DIR}/apps/choreo/view_session.cc
+    ${PROJECT_SOURCE_DIR}/apps/choreo/render_output.cc)
+  target_include_directories(choreo_app_tests PRIVATE ${PROJECT_SOURCE_DIR}/apps/choreo)
+  target_link_libraries(choreo_app_tests PRIVATE choreo::core choreo_flags PNG::PNG
+    GTest::gtest_main GTest::gmock)
+  gtest_discover_tests(choreo_app_tests TEST_PREFIX "app." PROPERTIES LABELS unit
+    DISCOVERY_TIMEOUT 60)
+endif()

@@ -44,7 +44,7 @@ class UnreachableSession final : public sdk::ViewerSession {
   sdk::Result<std::vector<double>> ReadProbe(const std::string&, const std::string&) override {
     return Touched();
   }
-  bool Pick(const sdk::PickRay&) override {
+  bool Pick(const sdk::PickEvent&) override {
     touched = true;
     return false;
   }

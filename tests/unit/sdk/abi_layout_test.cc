@@ -165,6 +165,9 @@ std::string ActualLayout() {
   SIZE(Image);
   SIZE(Shape);
   SIZE(PickRay);
+  SIZE(PickEvent);
+  FIELD(PickEvent, kind);
+  FIELD(PickEvent, ray);
   SIZE(ViewerOptions);
   SIZE(CharacterModel);
   SIZE(Motion);
@@ -267,6 +270,7 @@ std::string ActualLayout() {
   VSLOT(InteractiveViewer, Run);
   VCOUNT(InteractiveViewer);
   VSLOT(PickTarget, OnPick);
+  VSLOT(PickTarget, OnPickEvent);
   VCOUNT(PickTarget);
 #undef SIZE
 #undef FIELD

@@ -32,6 +32,23 @@ struct PickRay {
   bool shift = false;
 };
 
+/// What a pick event reports. The viewer's pick gesture (the left button, outside the panels)
+/// offers a press the moment the button goes down; an object that takes it owns the drag, and the
+/// moves and the release that follow go to it alone. When no object takes the press the camera
+/// orbits as before, and a release that did not move the pointer is offered as a click.
+enum class PickKind : int32_t {
+  kClick = 0,    ///< a press and release without a drag that no object took as a press
+  kPress = 1,    ///< the button went down: taking it starts a drag
+  kMove = 2,     ///< the pointer moved during a drag (the owner only)
+  kRelease = 3,  ///< the button came up: the drag ends (the owner only)
+};
+
+/// One pick event: what happened and the ray through the pointer at that moment.
+struct PickEvent {
+  PickKind kind = PickKind::kClick;
+  PickRay ray;
+};
+
 /// The world as the host app offers it to a viewer. Called from the viewer's thread only.
 class CHOREO_SDK_API ViewerSession {
  public:
@@ -57,9 +74,13 @@ class CHOREO_SDK_API ViewerSession {
   virtual Status SetParam(const std::string& object, const std::string& name, const Value& value) = 0;
   /// Reads a probe of an object as flat reals.
   virtual Result<std::vector<double>> ReadProbe(const std::string& object, const std::string& probe) = 0;
-  /// Offers a pick to every environment that accepts picks (the first that takes it wins); true
-  /// when one took it. Edits it makes land at the next step.
-  virtual bool Pick(const PickRay& ray) = 0;
+  /// Routes a pick event to the world's objects that have the PickTarget ability, of any kind
+  /// (simulator, controller, environment), in scene order. A click or a press is offered to each
+  /// until one takes it; the object that takes a press owns the drag, so the moves and the
+  /// release that follow go to it alone (and nobody else sees them), and the release ends the
+  /// drag. Returns true when an object took the event (for a move or a release: when a drag is
+  /// under way). The status line names the object. Edits that objects queue land at the next step.
+  virtual bool Pick(const PickEvent& event) = 0;
   /// A line for the viewer's status bar (the last warning or error), "" when none.
   virtual std::string StatusLine() const = 0;
 };
@@ -84,13 +105,26 @@ class CHOREO_SDK_API InteractiveViewer : public Ability {
   virtual Status Run(ViewerSession& session, const ViewerOptions& options) = 0;
 };
 
-/// The ability of an environment that takes mouse picks (the quadruped's terrain places cubes).
+/// The ability of an object that takes mouse picks and drags (a terrain that places cubes on a
+/// click, the path editor that drags control points). Override OnPick for clicks only, or
+/// OnPickEvent for drags. Called from the viewer's thread between steps, never during one.
 class CHOREO_SDK_API PickTarget : public Ability {
  public:
   static constexpr const char* kAbilityId = "choreo.ability.pick_target";
   virtual ~PickTarget();
-  /// Returns true when the pick was used; edits are queued and applied in ApplyEdits.
-  virtual bool OnPick(const PickRay& ray) = 0;
+  /// A click: returns true when it was used. Edits to the world state are queued and applied at
+  /// the next step (an environment's ApplyEdits). Default: not used.
+  virtual bool OnPick(const PickRay& ray) {
+    (void)ray;
+    return false;
+  }
+  /// Any pick event. Return true from a press to own the drag: the moves and the release then
+  /// come here alone (their return value only reports whether they were used). Default: a click
+  /// goes to OnPick and every other event is declined, so a click-only target never holds a drag
+  /// and a drag that starts over it still orbits the camera.
+  virtual bool OnPickEvent(const PickEvent& event) {
+    return event.kind == PickKind::kClick && OnPick(event.ray);
+  }
 };
 
 }  // namespace choreo::sdk
