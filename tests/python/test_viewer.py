@@ -30,6 +30,7 @@ sys.path.insert(0, os.path.join(SOURCE_DIR, "tests", "golden"))
 from run_image import read_png  # noqa: E402  (the repository's pure-Python PNG reader)
 
 SHOWCASE = os.path.join(SOURCE_DIR, "scenes", "showcase.py")
+PATH_EDIT = os.path.join(SOURCE_DIR, "scenes", "path_edit.py")
 HAVE_TOOLS = bool(shutil.which("Xvfb") and shutil.which("xdotool"))
 VIEWER_BUILT = not BUILD_DIR or os.path.exists(os.path.join(BUILD_DIR, "plugins", "render_gl.so"))
 WAIT = 45.0  # s for one expected change in the log; software OpenGL on a busy machine is slow
@@ -202,7 +203,9 @@ class ViewerTest(TempDirMixin, unittest.TestCase):
 
     def diagnostics(self):
         lines = parse_log(self.log)[-8:]
-        tail = "\n".join(" ".join(f"{k}={v}" for k, v in x.items()) for x in lines)
+        # long values (a probe of every frame) cut short, so the tail stays readable
+        tail = "\n".join(" ".join(f"{k}={v if len(v) < 80 else v[:60] + '...'}"
+                                   for k, v in x.items()) for x in lines)
         return f"\nstderr:\n{self.stderr_text()}\nlog tail:\n{tail}"
 
     def wait_for(self, what, predicate):
@@ -415,6 +418,65 @@ class ViewerTest(TempDirMixin, unittest.TestCase):
         lines = self.wait_for("the click", lambda l: int(l[-1]["picks"]) == 1)
         self.wait_frames(1)
         self.assertEqual(events(self.wait_frames(1)[-1]), [1, 3, moves, 1])
+        self.key("Escape")
+        self.assertEqual(self.proc.wait(timeout=WAIT), 0, self.diagnostics())
+
+    @unittest.skipUnless(not BUILD_DIR or os.path.exists(os.path.join(BUILD_DIR, "plugins",
+                                                                      "path_warper.so")),
+                         "the path_warper plugin was not built")
+    def test_dragging_a_control_point_of_the_path_editor_re_warps_the_walk(self):
+        width, height = 1024, 600
+        self.start("--frames", "100000", scene=PATH_EDIT, size=f"{width}x{height}",
+                   CHOREO_VIEWER_PROBES="editor.control_points;editor.root_path;editor.edits;"
+                                        "editor.held;editor.max_target_error")
+        self.wait_for("three frames", lambda l: len(l) >= 3)
+        window = self.xdotool("search", "--sync", "--name", "^choreo view").split()[0]
+        start = self.wait_frames(1)[-1]
+        points0 = vector(start["editor.control_points"]).reshape(-1, 2)
+        root0 = vector(start["editor.root_path"]).reshape(-1, 2)
+        self.assertEqual(points0.shape, (6, 2))
+        self.assertEqual(int(float(start["editor.edits"])), 0)
+
+        # grab control point 3 (interior) where it is drawn and drag it 60 px down the screen:
+        # towards the camera, across the walk, a bend the legs can follow (a drag along the walk
+        # stretches its steps in time mode, past what the legs reach)
+        k = 3
+        px, py = (round(v) for v in pixel_of(start, (*points0[k], 0.005), width, height))
+        self.assertTrue(400 < px < 600 and 80 < py < 560, f"control point {k} is drawn at "
+                        f"{px}, {py}, not between the panels" + self.diagnostics())
+        self.xdotool("mousemove", "--window", window, str(px), str(py))
+        self.wait_frames(2)
+        self.drag("1", (0, 20), (0, 20), (0, 20))
+        lines = self.wait_for("the edit", lambda l: int(float(l[-1]["editor.edits"])) == 1)
+        end = lines[-1]
+        # the viewer did not orbit: the press was the editor's, and so was the drag
+        np.testing.assert_array_equal(vector(end["eye"]), vector(start["eye"]))
+        self.assertEqual(int(float(end["editor.held"])), -1)
+        # the point went where the mouse went: it moved exactly as far as the pointer's ground
+        # point did, so it sits under the pointer within the pick's tolerance (0.25 m)
+        points = vector(end["editor.control_points"]).reshape(-1, 2)
+        press = ground_under_pixel(start, px, py, width, height)
+        release = ground_under_pixel(start, px, py + 60, width, height)
+        np.testing.assert_allclose(points[k] - points0[k], release - press, atol=1e-9)
+        self.assertLess(np.linalg.norm(points[k] - release), 0.25)
+        others = [i for i in range(6) if i != k]
+        np.testing.assert_array_equal(points[others], points0[others])
+        # the root path moved the way the drag asked: its ends stay (an interior point of a
+        # clamped spline moves neither end nor end tangent), the frame that moved most moved
+        # along the drag, by less than the point itself and more than a third of it
+        root = vector(end["editor.root_path"]).reshape(-1, 2)
+        self.assertEqual(root.shape, root0.shape)
+        np.testing.assert_allclose(root[[0, -1]], root0[[0, -1]], atol=1e-9)
+        drag = release - press
+        unit = drag / np.linalg.norm(drag)
+        moved = root - root0
+        along = moved @ unit
+        i = int(np.argmax(along))
+        self.assertGreater(along[i], np.linalg.norm(drag) / 3)
+        self.assertLess(along[i], np.linalg.norm(drag))
+        self.assertLess(abs(moved[i] @ np.array([-unit[1], unit[0]])), 0.2 * along[i])
+        # the release cleaned up: every constrained foot point within 1 mm of its target
+        self.assertLessEqual(float(end["editor.max_target_error"]), 1e-3)
         self.key("Escape")
         self.assertEqual(self.proc.wait(timeout=WAIT), 0, self.diagnostics())
 

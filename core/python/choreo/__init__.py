@@ -108,6 +108,12 @@ class ObjectProxy:
         self._world._prepare()
         return list(self._world._w.probe_names(self._index))
 
+    def probe(self, name):
+        """Reads the probe `name`; the way to one that shares its name with a parameter (the
+        path editor's `control_points`), which attribute access gives the parameter for."""
+        self._world._prepare()
+        return self._world._w.read_probe(self._index, name)
+
     def actions(self):
         """Names of the actions (state edits between steps)."""
         self._world._prepare()
