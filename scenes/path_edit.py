@@ -28,7 +28,7 @@ original = world.add("choreo.motion.playback", name="original", motion=walk,
 editor = world.add("choreo.path_warper.editor", name="editor", motion=walk, target=edited,
                    original=original, offset=(1.5, 0.0))
 # from above and to the side, so every control point can be grabbed
-world.camera(eye=(6.5, -3.6, 7.5), target=(0.75, -3.6, 0.0), fov=0.8)
+world.camera(eye=(5.5, -3.6, 8.5), target=(0.75, -3.6, 0.0), fov=0.8)
 world.run(until=6.0)
 
 if "edit" in sys.argv[1:]:

@@ -17,7 +17,7 @@ namespace {
 
 // segments of the drawn path, evenly spaced in its parameter
 constexpr int kCurveSamples = 160;
-constexpr double kPointRadius = 0.05;  // m, drawn control points
+constexpr double kPointRadius = 0.07;  // m, drawn control points
 constexpr double kLift = 0.005;        // m above the ground, so curves are not hidden by it
 
 using Clock = std::chrono::steady_clock;
