@@ -233,7 +233,7 @@ sdk::Status Editor::MoveControlPoint(int index, const Eigen::Vector2d& point, bo
   return Rewarp(moved.value(), clean);
 }
 
-sdk::Status Editor::Rewarp(const Curve& path, bool clean) {
+sdk::Status Editor::Rewarp(const sdk::PathCurve& path, bool clean) {
   // recipe steps 3–4: the new path's frames and Eq. 1
   const auto start = Clock::now();
   auto warped = warper_.Apply(path, warp_options_);
@@ -343,8 +343,8 @@ void Editor::Draw(sdk::ConstStateView, sdk::DrawList& out) const {
   const Eigen::Vector2d none = Eigen::Vector2d::Zero();
   const Eigen::Vector2d shift(settings_.offset.x, settings_.offset.y);
   // a curve, sampled evenly in its parameter
-  const auto draw_curve = [&](const Curve& path, const Eigen::Vector2d& at, const sdk::Color& color,
-                              double width) {
+  const auto draw_curve = [&](const sdk::PathCurve& path, const Eigen::Vector2d& at,
+                              const sdk::Color& color, double width) {
     const double domain = path.Domain();
     glm::dvec3 previous = Lifted(path.Point(0.0), at);
     for (int i = 1; i <= kCurveSamples; ++i) {

@@ -11,16 +11,9 @@
 #include <string>
 #include <vector>
 
-// path.h before params.h (which controller.h includes): params.h declares the parameter helper
-// sdk::Path(), a function that hides the class sdk::Path from every later unqualified or
-// qualified use, path.h's own included. Curve names the class for the rest of this plugin.
-#include "choreo/sdk/path.h"
-namespace choreo::path_warper {
-using Curve = sdk::Path;
-}  // namespace choreo::path_warper
-
 #include "choreo/sdk/controller.h"
 #include "choreo/sdk/motion.h"
+#include "choreo/sdk/path.h"
 #include "choreo/sdk/settings.h"
 #include "choreo/sdk/viewer.h"
 #include "cleanup.h"
@@ -66,7 +59,7 @@ class Editor final : public sdk::Controller, public sdk::PickTarget {
 
   const sdk::PathWarper& warper() const { return warper_; }
   /// The edited path and motion (after the last cleanup, or the live warp during a drag).
-  const Curve& path() const { return path_; }
+  const sdk::PathCurve& path() const { return path_; }
   const sdk::Motion& edited() const { return edited_; }
   /// Completed drags (releases).
   int edits() const { return edits_; }
@@ -80,7 +73,7 @@ class Editor final : public sdk::Controller, public sdk::PickTarget {
   sdk::Ability* FindAbility(std::string_view id) override;
 
  private:
-  sdk::Status Rewarp(const Curve& path, bool clean);
+  sdk::Status Rewarp(const sdk::PathCurve& path, bool clean);
   void Traces(const sdk::Motion& motion, const Eigen::Vector2d& shift,
               std::vector<std::vector<glm::dvec3>>& out) const;
   std::optional<Eigen::Vector2d> Ground(const sdk::PickRay& ray) const;
@@ -94,7 +87,7 @@ class Editor final : public sdk::Controller, public sdk::PickTarget {
   sdk::PlantInstant instant_ = sdk::PlantInstant::kMid;
   std::vector<sdk::PlantConstraint> constraints_;
   std::vector<sdk::PlantPoint> foot_points_;  // the distinct constrained points, for the traces
-  Curve path_;
+  sdk::PathCurve path_;
   sdk::Motion edited_, original_shown_;
   CleanupReport report_;
   int edits_ = 0;

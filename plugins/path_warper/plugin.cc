@@ -1,15 +1,15 @@
-// ABI glue of choreo.path_warper: motion path editing (digest 003, Gleicher 2001). The editor's
-// parameters are EditorSettings (editor.h).
-
-// editor.h (and so path.h) before plugin.h (and so params.h): see the note in editor.h on
-// sdk::Path and params.h
-// clang-format off
-#include "editor.h"
+// ABI glue of choreo.path_warper: motion path editing (digest 003, Gleicher 2001).
 #include "choreo/sdk/plugin.h"
-// clang-format on
+
+#include "editor.h"
+#include "warp.h"
 
 using namespace choreo;
-CHOREO_PLUGIN("choreo.path_warper", "0.1.0",
+CHOREO_PLUGIN("choreo.path_warper", "1.0.0",
+              sdk::MakeFactory<path_warper::WarpFilter>(
+                  "warp",
+                  "A motion re-pathed along a new curve (Eq. 1 of Gleicher 2001), its foot "
+                  "plants restored by per-frame IK and a B-spline displacement filter"),
               sdk::MakeFactory<path_warper::Editor>(
                   "editor",
                   "Interactive path editor: drag the control points of a motion's path in the "
