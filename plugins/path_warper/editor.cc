@@ -77,7 +77,10 @@ sdk::FieldList<EditorSettings> EditorSettings::Fields() {
                      "How the foot plants are restored when a drag ends: per-frame IK and a "
                      "displacement fit, per-frame IK alone (the negative control), or not."),
       sdk::EnumField("plant_target", &S::plant_target, "begin|mid|end",
-                     "The instant of each plant whose transform moves the whole plant."));
+                     "The instant of each plant whose transform moves the whole plant."),
+      sdk::Field("live_cleanup", &S::live_cleanup,
+                 "Restore the plants at every move of a drag too (the paper's interactive "
+                 "solver), not only when it ends."));
 }
 
 Editor::Editor(const EditorSettings& settings, sdk::Host& host)
@@ -208,7 +211,7 @@ bool Editor::OnPickEvent(const sdk::PickEvent& event) {
       // a pointer above the horizon leaves the point where it was
       const Eigen::Vector2d to = ground ? Eigen::Vector2d(*ground + grab_offset_)
                                         : path_.control_points()[static_cast<size_t>(index)];
-      sdk::Status ok = MoveControlPoint(index, to, release);
+      sdk::Status ok = MoveControlPoint(index, to, release || settings_.live_cleanup);
       if (!ok.ok() && host_) host_->Log(sdk::LogLevel::kWarning, name_ + ": " + ok.message());
       if (release) ++edits_;
       return true;

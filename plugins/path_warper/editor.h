@@ -31,6 +31,7 @@ struct EditorSettings {
   std::string mode = "time";    ///< "time" or "arclength" (digest §3.2)
   std::string cleanup = "pfik_filter";  ///< "pfik_filter", "pfik" or "none", run at each release
   std::string plant_target = "mid";     ///< "begin", "mid" or "end": the instant t* of a plant
+  bool live_cleanup = false;            ///< clean up at every move too, not only at the release
 
   static sdk::FieldList<EditorSettings> Fields();
 };

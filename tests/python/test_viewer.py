@@ -6,7 +6,8 @@ of mass printed with 17 digits matches the one logged when that frame was first 
 screenshot that shows the scene, Escape closes the window; drags orbit and pan, the wheel zooms and
 a click picks, but not over a panel; a press that an object takes (a test controller's disc) makes
 the drag that object's: it hears the press, every move and the release with the rays through the
-pointer, and the camera stays put, while a drag that starts elsewhere orbits; a faulting world pauses on its last good frame; --frames
+pointer, and the camera stays put, while a drag that starts elsewhere orbits; dragging a control
+point of the path editor (scenes/path_edit.py) moves it with the pointer and re-warps the walk; a faulting world pauses on its last good frame; --frames
 closes the window by itself; a LIVE record list (the antagonistic actuator's animation) is drawn as
 a tree of records, and edits made through the widgets' code (CHOREO_VIEWER_EDITS) add, change and
 remove records, with the kernel's refusal shown under the list. Skipped where Xvfb or xdotool is

@@ -131,6 +131,22 @@ TEST_F(EditorTest, ADragMovesThePickedPointWithThePointerAndTheReleaseCleansUp) 
   EXPECT_LT(across, 0.2 * along);
 }
 
+TEST(Editor, LiveCleanupRestoresThePlantsAtEveryMove) {
+  EditorSettings s;
+  s.live_cleanup = true;
+  Editor editor(Walk(), s);
+  const Eigen::Vector2d grab = editor.path().control_points()[2];
+  ASSERT_TRUE(editor.OnPickEvent(Down(sdk::PickKind::kPress, grab)));
+  for (int k = 1; k <= 3; ++k) {
+    ASSERT_TRUE(editor.OnPickEvent(Down(sdk::PickKind::kMove, grab + Eigen::Vector2d(0.3 * k, 0))));
+    // mid-drag, the feet are already on their targets (without it they skate: see above)
+    EXPECT_LE(TargetError(editor), 1e-3) << "move " << k;
+  }
+  EXPECT_EQ(editor.edits(), 0);
+  ASSERT_TRUE(editor.OnPickEvent(Down(sdk::PickKind::kRelease, grab + Eigen::Vector2d(0.9, 0))));
+  EXPECT_EQ(editor.edits(), 1);
+}
+
 TEST_F(EditorTest, MovingThePointBackRestoresTheRootPath) {
   const std::vector<Eigen::Vector2d> root_before = RootPath(editor_);
   const Eigen::Vector2d home = editor_.path().control_points()[2];
