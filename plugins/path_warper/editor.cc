@@ -38,7 +38,7 @@ sdk::PathWarper FitOrThrow(sdk::Motion motion, int control_points) {
   sdk::PathFitOptions options;
   options.control_points = control_points;
   auto warper = sdk::PathWarper::Fit(std::move(motion), options);
-  if (!warper.ok()) throw sdk::Error(warper.status().message());
+  if (!warper.ok()) throw sdk::Error("parameter 'motion': " + warper.status().message());
   return std::move(warper).value();
 }
 
@@ -93,7 +93,7 @@ Editor::Editor(const EditorSettings& settings, sdk::Host& host)
     if (m.nq != edited_.nq()) {
       throw sdk::Error("parameter '" + std::string(param) + "' = '" + ref.name + "': character '" +
                        m.name + "' has " + std::to_string(m.nq) + " coordinates, the motion '" +
-                       edited_.Describe() + "' " + std::to_string(edited_.nq()) +
+                       edited_.Describe() + "' has " + std::to_string(edited_.nq()) +
                        "\nhint: give the playback character the same motion and no 'model'");
     }
   };

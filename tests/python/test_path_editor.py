@@ -62,7 +62,7 @@ class PathEditorTest(unittest.TestCase):
         text = str(caught.exception)
         self.assertIn("'editor'", text)
         self.assertIn("parameter 'target' = 'human'", text)
-        self.assertIn("coordinates, the motion", text)
+        self.assertRegex(text, r"character 'human' has \d+ coordinates, the motion '.*' has 87")
 
     def test_a_bad_action_names_the_editor(self):
         world, _, _, editor = self.world()
