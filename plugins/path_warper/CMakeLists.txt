@@ -1,8 +1,8 @@
 # choreo.path_warper: motion path editing (digest 003, Gleicher 2001): the filter
 # choreo.path_warper.warp (warp.h) and its footplant cleanup (cleanup.h).
 choreo_add_plugin(path_warper
-  SOURCES plugin.cc warp.cc warp.h cleanup.cc cleanup.h
-  TESTS   tests/cleanup_test.cc cleanup.cc)
+  SOURCES plugin.cc warp.cc warp.h cleanup.cc cleanup.h editor.cc editor.h
+  TESTS   tests/cleanup_test.cc tests/editor_test.cc cleanup.cc editor.cc)
 if(TARGET choreo_path_warper_tests)
   # the tests read the CMU capture in data/mocap
   target_compile_definitions(choreo_path_warper_tests PRIVATE

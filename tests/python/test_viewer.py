@@ -4,7 +4,10 @@ viewer's log (CHOREO_VIEWER_LOG, one line per drawn frame) tells what happened: 
 playback, Right steps once, Left and Home scrub back and restore earlier states exactly (the centre
 of mass printed with 17 digits matches the one logged when that frame was first shown), S writes a
 screenshot that shows the scene, Escape closes the window; drags orbit and pan, the wheel zooms and
-a click picks, but not over a panel; a faulting world pauses on its last good frame; --frames
+a click picks, but not over a panel; a press that an object takes (a test controller's disc) makes
+the drag that object's: it hears the press, every move and the release with the rays through the
+pointer, and the camera stays put, while a drag that starts elsewhere orbits; dragging a control
+point of the path editor (scenes/path_edit.py) moves it with the pointer and re-warps the walk; a faulting world pauses on its last good frame; --frames
 closes the window by itself; a LIVE record list (the antagonistic actuator's animation) is drawn as
 a tree of records, and edits made through the widgets' code (CHOREO_VIEWER_EDITS) add, change and
 remove records, with the kernel's refusal shown under the list. Skipped where Xvfb or xdotool is
@@ -28,6 +31,7 @@ sys.path.insert(0, os.path.join(SOURCE_DIR, "tests", "golden"))
 from run_image import read_png  # noqa: E402  (the repository's pure-Python PNG reader)
 
 SHOWCASE = os.path.join(SOURCE_DIR, "scenes", "showcase.py")
+PATH_EDIT = os.path.join(SOURCE_DIR, "scenes", "path_edit.py")
 HAVE_TOOLS = bool(shutil.which("Xvfb") and shutil.which("xdotool"))
 VIEWER_BUILT = not BUILD_DIR or os.path.exists(os.path.join(BUILD_DIR, "plugins", "render_gl.so"))
 WAIT = 45.0  # s for one expected change in the log; software OpenGL on a busy machine is slow
@@ -70,6 +74,43 @@ def vector(text):
 def camera(line):
     """(eye, target, picks offered so far) of one log line."""
     return vector(line["eye"]), vector(line["target"]), int(line["picks"])
+
+
+def pinhole(line):
+    """(eye, forward, right, up, tan of half the vertical field of view) of one log line's camera,
+    the pinhole model the viewer draws with and casts pick rays through."""
+    eye, target, up = vector(line["eye"]), vector(line["target"]), vector(line["up"])
+    forward = (target - eye) / np.linalg.norm(target - eye)
+    right = np.cross(forward, up)
+    right /= np.linalg.norm(right)
+    return eye, forward, right, np.cross(right, forward), np.tan(0.5 * float(line["fov"]))
+
+
+def ground_under_pixel(line, x, y, width, height):
+    """Where the ray through window pixel (x, y) meets the ground plane z = 0 (x, y)."""
+    eye, forward, right, up, half_h = pinhole(line)
+    half_w = half_h * width / height
+    d = forward + (2.0 * x / width - 1.0) * half_w * right + (1.0 - 2.0 * y / height) * half_h * up
+    t = -eye[2] / d[2]
+    return (eye + t * d)[:2]
+
+
+def pixel_of(line, point, width, height):
+    """The window pixel (x, y) where a world point is drawn."""
+    eye, forward, right, up, half_h = pinhole(line)
+    half_w = half_h * width / height
+    d = np.asarray(point, dtype=np.float64) - eye
+    depth = d @ forward
+    return (0.5 * (d @ right / depth / half_w + 1.0) * width,
+            0.5 * (1.0 - d @ up / depth / half_h) * height)
+
+
+# a controller that takes drags on a disc at (0.8, 0.3), radius 0.4 m, and records what it hears
+DRAG_PAD = """import choreo
+world = choreo.World(dt=0.01)
+world.add("choreo_test.drag.pad", name="pad", center=(0.8, 0.3), radius=0.4)
+world.run(until=100.0)
+"""
 
 
 class VirtualDisplay:
@@ -163,7 +204,9 @@ class ViewerTest(TempDirMixin, unittest.TestCase):
 
     def diagnostics(self):
         lines = parse_log(self.log)[-8:]
-        tail = "\n".join(" ".join(f"{k}={v}" for k, v in x.items()) for x in lines)
+        # long values (a probe of every frame) cut short, so the tail stays readable
+        tail = "\n".join(" ".join(f"{k}={v if len(v) < 80 else v[:60] + '...'}"
+                                   for k, v in x.items()) for x in lines)
         return f"\nstderr:\n{self.stderr_text()}\nlog tail:\n{tail}"
 
     def wait_for(self, what, predicate):
@@ -319,6 +362,122 @@ class ViewerTest(TempDirMixin, unittest.TestCase):
         np.testing.assert_array_equal(eye4, eye3)
         np.testing.assert_array_equal(target4, target3)
         self.assertEqual(picks4, picks0 + 1)
+        self.key("Escape")
+        self.assertEqual(self.proc.wait(timeout=WAIT), 0, self.diagnostics())
+
+    def test_a_press_an_object_takes_drags_it_and_leaves_the_camera_alone(self):
+        scene = os.path.join(self.tmp, "drag_pad.py")
+        with open(scene, "w") as f:
+            f.write(DRAG_PAD)
+        width, height = 1024, 600
+        self.start("--frames", "100000", scene=scene, size=f"{width}x{height}",
+                   CHOREO_PLUGIN_PATH=os.path.join(BUILD_DIR, "test_plugins", "drag.so"),
+                   CHOREO_VIEWER_PROBES="pad.events;pad.press_point;pad.last_point")
+        self.wait_for("three frames", lambda l: len(l) >= 3)
+        window = self.xdotool("search", "--sync", "--name", "^choreo view").split()[0]
+        start = self.wait_frames(1)[-1]
+
+        def events(line):  # clicks, presses, moves, releases the pad heard
+            return vector(line["pad.events"]).astype(int).tolist()
+
+        self.assertEqual(events(start), [0, 0, 0, 0])
+        # a press on the pad's centre, three moves of 30 px to the right, a release
+        px, py = (round(v) for v in pixel_of(start, (0.8, 0.3, 0.0), width, height))
+        self.assertTrue(400 < px < 640 and 100 < py < 560, f"the pad is drawn at {px}, {py}, "
+                        "not between the panels" + self.diagnostics())
+        self.xdotool("mousemove", "--window", window, str(px), str(py))
+        self.wait_frames(2)
+        self.drag("1", (30, 0), (30, 0), (30, 0))
+        lines = self.wait_for("the drag's release", lambda l: events(l[-1])[3] == 1)
+        end = lines[-1]
+        clicks, presses, moves, releases = events(end)
+        self.assertEqual((clicks, presses, releases), (0, 1, 1), self.diagnostics())
+        self.assertGreaterEqual(moves, 3, "every pointer move goes to the owner")
+        self.assertEqual(int(end["drag_events"]), presses + moves + releases)
+        self.assertEqual(end["dragging"], "0")
+        # the camera did not orbit: the drag was the pad's
+        np.testing.assert_array_equal(vector(end["eye"]), vector(start["eye"]))
+        self.assertEqual(int(end["picks"]), 0, "a drag is not a click")
+        # the press and the release carried the rays through the pixels under the pointer: one
+        # pixel on the ground here is a few millimetres, so 1e-6 m leaves only rounding
+        np.testing.assert_allclose(vector(end["pad.press_point"]),
+                                   ground_under_pixel(start, px, py, width, height), atol=1e-6)
+        np.testing.assert_allclose(vector(end["pad.last_point"]),
+                                   ground_under_pixel(start, px + 90, py, width, height), atol=1e-6)
+
+        # a drag that starts off the pad (over the sky) is declined there and orbits the camera
+        self.xdotool("mousemove", "--window", window, "530", "40")
+        self.wait_frames(2)
+        self.drag("1", (20, 0), (20, 0), (20, 0))
+        lines = self.wait_for("the orbit",
+                              lambda l: vector(l[-1]["eye"]).tolist() != vector(end["eye"]).tolist())
+        orbit = lines[-1]
+        self.assertEqual(events(orbit), [0, 2, moves, 1], "the pad heard the press only")
+        self.assertEqual(int(orbit["drag_events"]), int(end["drag_events"]))
+        # a click that no object takes as a press is offered as a click: the pad hears it
+        self.xdotool("click", "1")
+        lines = self.wait_for("the click", lambda l: int(l[-1]["picks"]) == 1)
+        self.wait_frames(1)
+        self.assertEqual(events(self.wait_frames(1)[-1]), [1, 3, moves, 1])
+        self.key("Escape")
+        self.assertEqual(self.proc.wait(timeout=WAIT), 0, self.diagnostics())
+
+    @unittest.skipUnless(not BUILD_DIR or os.path.exists(os.path.join(BUILD_DIR, "plugins",
+                                                                      "path_warper.so")),
+                         "the path_warper plugin was not built")
+    def test_dragging_a_control_point_of_the_path_editor_re_warps_the_walk(self):
+        width, height = 1024, 600
+        self.start("--frames", "100000", scene=PATH_EDIT, size=f"{width}x{height}",
+                   CHOREO_VIEWER_PROBES="editor.control_points;editor.root_path;editor.edits;"
+                                        "editor.held;editor.max_target_error")
+        self.wait_for("three frames", lambda l: len(l) >= 3)
+        window = self.xdotool("search", "--sync", "--name", "^choreo view").split()[0]
+        start = self.wait_frames(1)[-1]
+        points0 = vector(start["editor.control_points"]).reshape(-1, 2)
+        root0 = vector(start["editor.root_path"]).reshape(-1, 2)
+        self.assertEqual(points0.shape, (6, 2))
+        self.assertEqual(int(float(start["editor.edits"])), 0)
+
+        # grab control point 3 (interior) where it is drawn and drag it 60 px down the screen:
+        # towards the camera, across the walk, a bend the legs can follow (a drag along the walk
+        # stretches its steps in time mode, past what the legs reach)
+        k = 3
+        px, py = (round(v) for v in pixel_of(start, (*points0[k], 0.005), width, height))
+        self.assertTrue(400 < px < 600 and 80 < py < 560, f"control point {k} is drawn at "
+                        f"{px}, {py}, not between the panels" + self.diagnostics())
+        self.xdotool("mousemove", "--window", window, str(px), str(py))
+        self.wait_frames(2)
+        self.drag("1", (0, 20), (0, 20), (0, 20))
+        lines = self.wait_for("the edit", lambda l: int(float(l[-1]["editor.edits"])) == 1)
+        end = lines[-1]
+        # the viewer did not orbit: the press was the editor's, and so was the drag
+        np.testing.assert_array_equal(vector(end["eye"]), vector(start["eye"]))
+        self.assertEqual(int(float(end["editor.held"])), -1)
+        # the point went where the mouse went: it moved exactly as far as the pointer's ground
+        # point did, so it sits under the pointer within the pick's tolerance (0.25 m)
+        points = vector(end["editor.control_points"]).reshape(-1, 2)
+        press = ground_under_pixel(start, px, py, width, height)
+        release = ground_under_pixel(start, px, py + 60, width, height)
+        np.testing.assert_allclose(points[k] - points0[k], release - press, atol=1e-9)
+        self.assertLess(np.linalg.norm(points[k] - release), 0.25)
+        others = [i for i in range(6) if i != k]
+        np.testing.assert_array_equal(points[others], points0[others])
+        # the root path moved the way the drag asked: its ends stay (an interior point of a
+        # clamped spline moves neither end nor end tangent), the frame that moved most moved
+        # along the drag, by less than the point itself and more than a third of it
+        root = vector(end["editor.root_path"]).reshape(-1, 2)
+        self.assertEqual(root.shape, root0.shape)
+        np.testing.assert_allclose(root[[0, -1]], root0[[0, -1]], atol=1e-9)
+        drag = release - press
+        unit = drag / np.linalg.norm(drag)
+        moved = root - root0
+        along = moved @ unit
+        i = int(np.argmax(along))
+        self.assertGreater(along[i], np.linalg.norm(drag) / 3)
+        self.assertLess(along[i], np.linalg.norm(drag))
+        self.assertLess(abs(moved[i] @ np.array([-unit[1], unit[0]])), 0.2 * along[i])
+        # the release cleaned up: every constrained foot point within 1 mm of its target
+        self.assertLessEqual(float(end["editor.max_target_error"]), 1e-3)
         self.key("Escape")
         self.assertEqual(self.proc.wait(timeout=WAIT), 0, self.diagnostics())
 
