@@ -2,7 +2,7 @@
 # choreo.path_warper.warp (warp.h) and its footplant cleanup (cleanup.h).
 choreo_add_plugin(path_warper
   SOURCES plugin.cc warp.cc warp.h cleanup.cc cleanup.h editor.cc editor.h
-  TESTS   tests/cleanup_test.cc tests/editor_test.cc cleanup.cc editor.cc)
+  TESTS   tests/cleanup_test.cc tests/editor_test.cc cleanup.cc editor.cc warp.cc)
 if(TARGET choreo_path_warper_tests)
   # the tests read the CMU capture in data/mocap
   target_compile_definitions(choreo_path_warper_tests PRIVATE

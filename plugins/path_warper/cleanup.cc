@@ -50,50 +50,6 @@ std::string Vec(const Eigen::Vector3d& v) {
 
 // ---- poses along one body path ----
 
-// the world pose of `body` from its parent's (the joint conventions of kinematics.h);
-// `orientation` is body.orientation as a matrix
-void StepPose(const Body& body, const Eigen::Matrix3d& orientation, const double* qb,
-              const Pose<double>& parent, Pose<double>& pose) {
-  const sdk::Joint& joint = body.joint;
-  // most bodies of a skeleton read from BVH sit unturned in their parent
-  const Eigen::Matrix3d R0 =
-      body.orientation.coeffs() == Eigen::Vector4d(0, 0, 0, 1) ? parent.R : parent.R * orientation;
-  pose.p = parent.p + parent.R * body.offset;
-  switch (joint.type) {
-    case JointType::kFixed:
-      pose.R = R0;
-      break;
-    case JointType::kRevolute:
-      pose.R = R0 * sdk::detail::AxisAngle(joint.axis, qb[0]);
-      break;
-    case JointType::kPrismatic:
-      pose.R = R0;
-      pose.p += R0 * joint.axis * qb[0];
-      break;
-    case JointType::kBall:
-      pose.R = R0 * sdk::detail::QuaternionMatrix(qb);
-      break;
-    case JointType::kEuler3:
-    case JointType::kFreeEuler: {
-      int k0 = 0;
-      if (joint.type == JointType::kFreeEuler) {
-        for (int k = 0; k < 3; ++k) pose.p += R0.col(k) * qb[k];
-        k0 = 3;
-      }
-      Eigen::Matrix3d R = R0;
-      for (int k = 0; k < 3; ++k) {
-        R = R * sdk::detail::AxisAngle(joint.axes[static_cast<size_t>(k)], qb[k0 + k]);
-      }
-      pose.R = R;
-      break;
-    }
-    case JointType::kFree:
-      pose.p = parent.p + parent.R * Eigen::Vector3d(qb[0], qb[1], qb[2]);
-      pose.R = parent.R * sdk::detail::QuaternionMatrix(qb + 3);
-      break;
-  }
-}
-
 // Poses of the bodies of `path` (each the parent of the next) into `out`, one per body, the
 // first body's parent at `start` (the world by default). `orient` holds every body's orientation
 // as a matrix.
@@ -103,7 +59,8 @@ void WalkPath(const CharacterModel& model, const std::vector<Eigen::Matrix3d>& o
   out.resize(path.size());
   for (size_t k = 0; k < path.size(); ++k) {
     const size_t b = static_cast<size_t>(path[k]);
-    StepPose(model.bodies[b], orient[b], q + model.q_index[b], k == 0 ? start : out[k - 1], out[k]);
+    sdk::StepBodyPose(model.bodies[b], orient[b], q + model.q_index[b], k == 0 ? start : out[k - 1],
+                      out[k]);
   }
 }
 

@@ -66,18 +66,9 @@ sdk::FieldList<EditorSettings> EditorSettings::Fields() {
       sdk::Field("offset", &S::offset, "m", sdk::kAnyReal,
                  "Where the original (its character, path and foot traces) is shown, on the "
                  "ground."),
-      sdk::Field("control_points", &S::control_points, {4, 64},
-                 "Control points of the path fitted to the motion (a cubic B-spline)."),
       sdk::Field("pick_radius", &S::pick_radius, "m", {1e-3, 100.0},
                  "How near to a control point, on the ground, a press must come to pick it."),
-      sdk::EnumField("mode", &S::mode, "time|arclength",
-                     "How the motion follows the edited path: by time, or by arc length (keeping "
-                     "the original's speed)."),
-      sdk::EnumField("cleanup", &S::cleanup, "pfik_filter|pfik|none",
-                     "How the foot plants are restored when a drag ends: per-frame IK and a "
-                     "displacement fit, per-frame IK alone (the negative control), or not."),
-      sdk::EnumField("plant_target", &S::plant_target, "begin|mid|end",
-                     "The instant of each plant whose transform moves the whole plant."),
+      sdk::Embed(&S::repath),
       sdk::Field("live_cleanup", &S::live_cleanup,
                  "Restore the plants at every move of a drag too (the paper's interactive "
                  "solver), not only when it ends."));
@@ -110,15 +101,10 @@ Editor::Editor(const EditorSettings& settings, sdk::Host& host)
 Editor::Editor(sdk::Motion motion, const EditorSettings& settings)
     : settings_(settings),
       name_("path editor"),
-      warper_(FitOrThrow(std::move(motion), settings.control_points)) {
-  warp_options_.timing = settings_.mode == "arclength" ? sdk::PathWarpOptions::Timing::kArcLength
-                                                       : sdk::PathWarpOptions::Timing::kTime;
-  cleanup_options_.method = settings_.cleanup == "none"   ? CleanupMethod::kNone
-                            : settings_.cleanup == "pfik" ? CleanupMethod::kPerFrameIk
-                                                          : CleanupMethod::kPfikFilter;
-  instant_ = settings_.plant_target == "begin" ? sdk::PlantInstant::kBegin
-             : settings_.plant_target == "end" ? sdk::PlantInstant::kEnd
-                                               : sdk::PlantInstant::kMid;
+      warper_(FitOrThrow(std::move(motion), static_cast<int>(settings.repath.control_points))) {
+  warp_options_.timing = settings_.repath.mode;
+  cleanup_options_.method = settings_.repath.cleanup;
+  instant_ = settings_.repath.plant_target;
   auto constraints = sdk::PlantConstraints(warper_.motion());
   if (!constraints.ok()) throw sdk::Error("parameter 'motion': " + constraints.status().message());
   constraints_ = std::move(constraints).value();

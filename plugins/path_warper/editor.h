@@ -17,6 +17,7 @@
 #include "choreo/sdk/settings.h"
 #include "choreo/sdk/viewer.h"
 #include "cleanup.h"
+#include "warp.h"
 
 namespace choreo::path_warper {
 
@@ -26,12 +27,9 @@ struct EditorSettings {
   sdk::ObjectRef target;        ///< optional: the playback character that shows the edited motion
   sdk::ObjectRef original;      ///< optional: the playback character that shows the original
   glm::dvec2 offset{1.5, 0.0};  ///< m, where the original (its character, path, traces) is shown
-  int control_points = 6;       ///< of the fitted path
   double pick_radius = 0.25;    ///< m on the ground: how near a press must come to a point
-  std::string mode = "time";    ///< "time" or "arclength" (digest §3.2)
-  std::string cleanup = "pfik_filter";  ///< "pfik_filter", "pfik" or "none", run at each release
-  std::string plant_target = "mid";     ///< "begin", "mid" or "end": the instant t* of a plant
-  bool live_cleanup = false;            ///< clean up at every move too, not only at the release
+  RepathSettings repath;        ///< the fit, the timing and the cleanup run at each release
+  bool live_cleanup = false;    ///< clean up at every move too, not only at the release
 
   static sdk::FieldList<EditorSettings> Fields();
 };

@@ -73,31 +73,37 @@ sdk::FilterArray PointsArray(std::string name, const std::vector<Eigen::Vector2d
 
 }  // namespace
 
+sdk::FieldList<RepathSettings> RepathSettings::Fields() {
+  using S = RepathSettings;
+  return sdk::Fields<S>(
+      sdk::Field("control_points", &S::control_points, {4, 1000},
+                 "Control points of the path fitted to the motion (a cubic B-spline, knots "
+                 "equally spaced in arc length)."),
+      sdk::EnumField("mode", &S::mode, "time|arclength",
+                     "time: the new path is followed on the old timing (edits change speed); "
+                     "arclength: at the old speed along the path."),
+      sdk::EnumField("cleanup", &S::cleanup, "none|pfik|pfik_filter",
+                     "How the foot plants are restored: not at all, per-frame IK alone (snaps: "
+                     "the negative control), or per-frame IK + B-spline displacement filter."),
+      sdk::EnumField("plant_target", &S::plant_target, "begin|mid|end",
+                     "The instant of each plant whose transform moves the whole plant."));
+}
+
 sdk::FieldList<WarpSettings> WarpSettings::Fields() {
   using S = WarpSettings;
   return sdk::Fields<S>(
       sdk::Field("path", &S::path, kPaths,
                  "The new path: 'auto' (the fitted one), a list of control points, or "
-                 "{'line': ...}, {'circle': ...}, {'arc': ...}, {'polyline': [...]}, "
-                 "{'bspline': [...]} in the world's ground plane."),
-      sdk::Field("control_points", &S::control_points, {4, 1000},
-                 "Control points of the fitted path (a cubic B-spline, knots equally spaced in "
-                 "arc length)."),
-      sdk::EnumField("mode", &S::mode, "time|arclength",
-                     "time: the new path is followed on the old timing (edits change speed); "
-                     "arclength: at the old speed along the path."),
+                 "{'line': ...}, {'circle': ...}, {'arc': ...}, {'arc_at': ...}, "
+                 "{'polyline': [...]}, {'bspline': [...]} in the world's ground plane."),
+      sdk::Embed(&S::repath),
       sdk::EnumField("arclength_method", &S::arclength_method, "exact|paper_euler",
                      "Arc-length inversion: exact (Newton on a Gauss–Legendre table) or the "
                      "paper's Euler steps (drifts)."),
       sdk::Field("rotate", &S::rotate,
                  "Turn the motion with the path; false is a displacement map on the root."),
       sdk::Field("s_off", &S::s_off, "m", sdk::kAnyReal,
-                 "arclength mode: where on the new path the motion starts (slides it)."),
-      sdk::EnumField("cleanup", &S::cleanup, "none|pfik|pfik_filter",
-                     "How the foot plants are restored: not at all, per-frame IK alone (snaps: "
-                     "the negative control), or per-frame IK + B-spline displacement filter."),
-      sdk::EnumField("plant_target", &S::plant_target, "begin|mid|end",
-                     "The instant of each plant whose transform moves the whole plant."));
+                 "arclength mode: where on the new path the motion starts (slides it)."));
 }
 
 sdk::Result<sdk::PathCurve> CurveFromParameter(const sdk::Tagged& path,
@@ -141,14 +147,14 @@ WarpFilter::WarpFilter(const WarpSettings& settings, sdk::Host& host)
 sdk::Result<sdk::Motion> WarpFilter::Apply(const sdk::Motion& input, sdk::FilterContext& context) {
   // recipe step 2: the initial path and the path-relative tables
   sdk::PathFitOptions fit;
-  fit.control_points = static_cast<int>(settings_.control_points);
+  fit.control_points = static_cast<int>(settings_.repath.control_points);
   auto warper = sdk::PathWarper::Fit(input, fit);
   if (!warper.ok()) return warper.status();
   // step 3: the new path and its frames; step 4: Eq. 1
   auto curve = CurveFromParameter(settings_.path, warper.value());
   if (!curve.ok()) return curve.status();
   sdk::PathWarpOptions options;
-  options.timing = settings_.mode;
+  options.timing = settings_.repath.mode;
   options.method = settings_.arclength_method;
   options.rotate = settings_.rotate;
   options.s_off = settings_.s_off;
@@ -192,15 +198,15 @@ sdk::Result<sdk::Motion> WarpFilter::Apply(const sdk::Motion& input, sdk::Filter
   // step 5: plant targets from one instant per plant, then the cleanup
   auto constraints = sdk::PlantConstraints(input);
   if (!constraints.ok()) {
-    if (settings_.cleanup == CleanupMethod::kNone) {
+    if (settings_.repath.cleanup == CleanupMethod::kNone) {
       report.summary = "re-pathed onto " + WithArticle(curve.value().KindName()) + ", no cleanup";
       return std::move(result.motion);
     }
     return sdk::Status::Error(constraints.status().message() +
                               " (the cleanup needs the feet; cleanup='none' skips it)");
   }
-  auto targets =
-      sdk::PlantTargets(input, result.transforms, constraints.value(), settings_.plant_target);
+  auto targets = sdk::PlantTargets(input, result.transforms, constraints.value(),
+                                   settings_.repath.plant_target);
   if (!targets.ok()) return targets.status();
   CleanupReport before;
   MeasureTargets(result.motion, targets.value(), before);
@@ -226,9 +232,9 @@ sdk::Result<sdk::Motion> WarpFilter::Apply(const sdk::Motion& input, sdk::Filter
   CleanupReport after = before;
   if (context.Cancelled()) {
     report.best_so_far = true;
-  } else if (settings_.cleanup != CleanupMethod::kNone) {
+  } else if (settings_.repath.cleanup != CleanupMethod::kNone) {
     CleanupOptions cleanup;
-    cleanup.method = settings_.cleanup;
+    cleanup.method = settings_.repath.cleanup;
     after = CleanupReport{};
     auto cleaned = Cleanup(out, targets.value(), cleanup, after);
     if (!cleaned.ok()) return cleaned.status();
@@ -242,7 +248,8 @@ sdk::Result<sdk::Motion> WarpFilter::Apply(const sdk::Motion& input, sdk::Filter
   report.arrays.push_back(
       {"constraint_error", {after.constraint_error.size()}, after.constraint_error});
   report.residual = after.max_target_error;
-  report.converged = settings_.cleanup == CleanupMethod::kNone || after.max_target_error <= 1e-3;
+  report.converged =
+      settings_.repath.cleanup == CleanupMethod::kNone || after.max_target_error <= 1e-3;
 
   // plants the detector found go out as annotations, for the user to check and correct by hand
   const bool annotated = std::any_of(
@@ -256,9 +263,10 @@ sdk::Result<sdk::Motion> WarpFilter::Apply(const sdk::Motion& input, sdk::Filter
   const char* cleanup_names[] = {"no cleanup", "per-frame IK", "PFIK+F"};
   report.summary =
       "re-pathed onto " + WithArticle(curve.value().KindName()) + " (" + Num(new_length.Total()) +
-      " m, " + (settings_.mode == sdk::PathWarpOptions::Timing::kTime ? "time" : "arc-length") +
+      " m, " +
+      (settings_.repath.mode == sdk::PathWarpOptions::Timing::kTime ? "time" : "arc-length") +
       " mode), " + std::to_string(plants.size()) + " plants, " +
-      cleanup_names[static_cast<int>(settings_.cleanup)] + ": worst target " +
+      cleanup_names[static_cast<int>(settings_.repath.cleanup)] + ": worst target " +
       Num(before.max_target_error * 1e3) + " mm → " + Num(after.max_target_error * 1e3) + " mm";
   context.Progress(1.0, std::max(1, report.iterations), report.residual);
   return out;

@@ -12,19 +12,27 @@
 
 namespace choreo::path_warper {
 
+/// What the warp filter and the editor share: the fitted path, how the new one is followed, and
+/// how the plants are restored.
+struct RepathSettings {
+  int64_t control_points = 6;  ///< of the fitted path (digest §2.3, ≥ 4)
+  sdk::PathWarpOptions::Timing mode = sdk::PathWarpOptions::Timing::kTime;
+  CleanupMethod cleanup = CleanupMethod::kPfikFilter;
+  sdk::PlantInstant plant_target = sdk::PlantInstant::kMid;
+
+  static sdk::FieldList<RepathSettings> Fields();
+};
+
 /// The parameters of choreo.path_warper.warp.
 struct WarpSettings {
   /// The new path: "auto" (the fitted path, unchanged), a list of control points (a cubic
-  /// B-spline), or a tagged curve (line, circle, arc, polyline, bspline).
+  /// B-spline), or a tagged curve (line, circle, arc, arc_at, polyline, bspline).
   sdk::Tagged path{"auto", {sdk::Value{std::string("fitted")}}};
-  int64_t control_points = 6;  ///< of the fitted path (digest §2.3, ≥ 4)
-  sdk::PathWarpOptions::Timing mode = sdk::PathWarpOptions::Timing::kTime;
+  RepathSettings repath;
   sdk::PathWarpOptions::ArcLengthMethod arclength_method =
       sdk::PathWarpOptions::ArcLengthMethod::kExact;
   bool rotate = true;
   double s_off = 0.0;
-  CleanupMethod cleanup = CleanupMethod::kPfikFilter;
-  sdk::PlantInstant plant_target = sdk::PlantInstant::kMid;
 
   static sdk::FieldList<WarpSettings> Fields();
 };

@@ -231,48 +231,6 @@ void TryStep(Problem& p, const double* q) {
 
 // ---- two-bone helpers ----
 
-// the world pose of `body` from its parent's, and the joint frame before the joint moves it (R0)
-void StepPose(const Body& body, const double* qb, const Pose<double>& parent, Pose<double>& pose,
-              Eigen::Matrix3d& R0) {
-  const Joint& joint = body.joint;
-  R0 = parent.R * body.orientation.toRotationMatrix();
-  pose.p = parent.p + parent.R * body.offset;
-  switch (joint.type) {
-    case JointType::kFixed:
-      pose.R = R0;
-      break;
-    case JointType::kRevolute:
-      pose.R = R0 * detail::AxisAngle(joint.axis, qb[0]);
-      break;
-    case JointType::kPrismatic:
-      pose.R = R0;
-      pose.p += R0 * joint.axis * qb[0];
-      break;
-    case JointType::kBall:
-      pose.R = R0 * detail::QuaternionMatrix(qb);
-      break;
-    case JointType::kEuler3:
-    case JointType::kFreeEuler: {
-      int k0 = 0;
-      if (joint.type == JointType::kFreeEuler) {
-        for (int k = 0; k < 3; ++k) pose.p += R0.col(k) * qb[k];
-        k0 = 3;
-      }
-      Eigen::Matrix3d R = R0;
-      for (int k = 0; k < 3; ++k) {
-        R = R * detail::AxisAngle(joint.axes[static_cast<size_t>(k)], qb[k0 + k]);
-      }
-      pose.R = R;
-      break;
-    }
-    case JointType::kFree:
-      R0 = parent.R;
-      pose.p = parent.p + parent.R * Eigen::Vector3d(qb[0], qb[1], qb[2]);
-      pose.R = parent.R * detail::QuaternionMatrix(qb + 3);
-      break;
-  }
-}
-
 // the poses of the chain's three bodies and of their joint frames, walking the path from the root
 struct LimbPoses {
   Pose<double> upper, lower, end;
@@ -285,7 +243,8 @@ void WalkLimb(const CharacterModel& model, const TwoBoneChain& chain, const doub
   Eigen::Matrix3d R0;
   for (const int b : chain.path) {
     const Body& body = model.bodies[static_cast<size_t>(b)];
-    StepPose(body, q + model.q_index[static_cast<size_t>(b)], parent, pose, R0);
+    StepBodyPose(body, body.orientation.toRotationMatrix(),
+                 q + model.q_index[static_cast<size_t>(b)], parent, pose, &R0);
     if (b == chain.upper) {
       out.upper = pose;
       out.upper_R0 = R0;

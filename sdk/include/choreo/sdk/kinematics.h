@@ -167,6 +167,56 @@ void ForwardKinematics(const CharacterModel& model, const T* q, Kinematics<T>& o
   }
 }
 
+/// The world pose of one body from its parent's world pose and its joint coordinates `qb` (the
+/// joint conventions of ForwardKinematics), for code that walks one chain rather than the whole
+/// tree (IK of a limb, a leg's cleanup). `orientation` is body.orientation as a matrix (callers
+/// that step often keep it); `joint_frame`, when given, gets the joint frame's world rotation
+/// before the joint moves it (R0).
+inline void StepBodyPose(const Body& body, const Eigen::Matrix3d& orientation, const double* qb,
+                         const Pose<double>& parent, Pose<double>& pose,
+                         Eigen::Matrix3d* joint_frame = nullptr) {
+  const Joint& joint = body.joint;
+  // most bodies of a skeleton read from BVH sit unturned in their parent
+  const Eigen::Matrix3d R0 = body.orientation.coeffs() == Eigen::Vector4d(0, 0, 0, 1)
+                                 ? parent.R
+                                 : Eigen::Matrix3d(parent.R * orientation);
+  if (joint_frame) *joint_frame = joint.type == JointType::kFree ? parent.R : R0;
+  pose.p = parent.p + parent.R * body.offset;
+  switch (joint.type) {
+    case JointType::kFixed:
+      pose.R = R0;
+      break;
+    case JointType::kRevolute:
+      pose.R = R0 * detail::AxisAngle(joint.axis, qb[0]);
+      break;
+    case JointType::kPrismatic:
+      pose.R = R0;
+      pose.p += R0 * joint.axis * qb[0];
+      break;
+    case JointType::kBall:
+      pose.R = R0 * detail::QuaternionMatrix(qb);
+      break;
+    case JointType::kEuler3:
+    case JointType::kFreeEuler: {
+      int k0 = 0;
+      if (joint.type == JointType::kFreeEuler) {
+        for (int k = 0; k < 3; ++k) pose.p += R0.col(k) * qb[k];
+        k0 = 3;
+      }
+      Eigen::Matrix3d R = R0;
+      for (int k = 0; k < 3; ++k) {
+        R = R * detail::AxisAngle(joint.axes[static_cast<size_t>(k)], qb[k0 + k]);
+      }
+      pose.R = R;
+      break;
+    }
+    case JointType::kFree:
+      pose.p = parent.p + parent.R * Eigen::Vector3d(qb[0], qb[1], qb[2]);
+      pose.R = parent.R * detail::QuaternionMatrix(qb + 3);
+      break;
+  }
+}
+
 /// True when body `ancestor` is `body` or lies on its path to the world.
 inline bool IsAncestorOrSelf(const CharacterModel& model, int ancestor, int body) {
   for (int b = body; b >= 0; b = model.bodies[static_cast<size_t>(b)].parent) {
