@@ -88,6 +88,17 @@ double RotationError(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
   return Eigen::AngleAxisd(a.transpose() * b).angle();
 }
 
+// the largest root position (m) and rotation (rad) difference of two motions over their frames
+std::pair<double, double> RootDifference(const Motion& x, const Motion& y) {
+  const auto a = RootPoses(x), b = RootPoses(y);
+  double pos = 0, rot = 0;
+  for (size_t i = 0; i < a.size(); ++i) {
+    pos = std::max(pos, (a[i].p - b[i].p).norm());
+    rot = std::max(rot, RotationError(a[i].R, b[i].R));
+  }
+  return {pos, rot};
+}
+
 // a root-fixed axis that is horizontal at frame 0: headings measured with it compare any two
 // motions whose roots differ by yaw alone
 Vector3d HorizontalAxis(const Motion& m) {
@@ -136,12 +147,7 @@ TEST_P(PathDigest, Test01IdentityInTimeModeWhateverTheFit) {
         const PathWarpResult r = Warp(warper, warper.initial_path(), {});
         ASSERT_EQ(r.motion.frame_count(), m.frame_count());
         EXPECT_EQ(r.motion.fps, m.fps);
-        const auto a = RootPoses(m), b = RootPoses(r.motion);
-        double pos = 0, rot = 0;
-        for (size_t i = 0; i < a.size(); ++i) {
-          pos = std::max(pos, (a[i].p - b[i].p).norm());
-          rot = std::max(rot, RotationError(a[i].R, b[i].R));
-        }
+        const auto [pos, rot] = RootDifference(m, r.motion);
         EXPECT_LE(pos, 1e-9);
         EXPECT_LE(rot, 1e-9);
         ExpectJointsBitIdentical(m, r.motion);
@@ -158,12 +164,7 @@ TEST_P(PathDigest, Test02IdentityInArcLengthMode) {
     const Motion m = MakeWalk(v, fps());
     const PathWarper warper = Fitted(m);
     const PathWarpResult r = Warp(warper, warper.initial_path(), ArcLengthMode());
-    const auto a = RootPoses(m), b = RootPoses(r.motion);
-    double pos = 0, rot = 0;
-    for (size_t i = 0; i < a.size(); ++i) {
-      pos = std::max(pos, (a[i].p - b[i].p).norm());
-      rot = std::max(rot, RotationError(a[i].R, b[i].R));
-    }
+    const auto [pos, rot] = RootDifference(m, r.motion);
     EXPECT_LE(pos, 1e-7);
     EXPECT_LE(rot, 1e-7);
     EXPECT_TRUE(r.frames.extrapolated.empty());
@@ -171,10 +172,7 @@ TEST_P(PathDigest, Test02IdentityInArcLengthMode) {
     PathWarpOptions euler = ArcLengthMode();
     euler.method = PathWarpOptions::ArcLengthMethod::kPaperEuler;
     const PathWarpResult e = Warp(warper, warper.initial_path(), euler);
-    const auto c = RootPoses(e.motion);
-    double drift = 0;
-    for (size_t i = 0; i < a.size(); ++i) drift = std::max(drift, (a[i].p - c[i].p).norm());
-    EXPECT_LE(drift, 0.01 * ArcLength(warper.initial_path()).Total());
+    EXPECT_LE(RootDifference(m, e.motion).first, 0.01 * ArcLength(warper.initial_path()).Total());
   }
 }
 
@@ -844,12 +842,7 @@ TEST(PathWarperCapture, IdentityRigidAndCircleOnTheCmuWalk) {
   const auto a = RootPoses(m);
   {  // 1. identity
     const PathWarpResult r = Warp(warper, warper.initial_path(), {});
-    const auto b = RootPoses(r.motion);
-    double pos = 0, rot = 0;
-    for (size_t i = 0; i < a.size(); ++i) {
-      pos = std::max(pos, (a[i].p - b[i].p).norm());
-      rot = std::max(rot, RotationError(a[i].R, b[i].R));
-    }
+    const auto [pos, rot] = RootDifference(m, r.motion);
     EXPECT_LE(pos, 1e-9);
     EXPECT_LE(rot, 1e-9);
     ExpectJointsBitIdentical(m, r.motion);
