@@ -8,7 +8,7 @@ every heel and toe back on its plant target.
     choreo run scenes/straighten_circle.py
     choreo run scenes/straighten_circle.py --render straighten_circle.mp4
     choreo run scenes/straighten_circle.py -- cmu
-    choreo run scenes/straighten_circle.py -- path/to/walk.bvh --scale 0.01 --out /tmp/line
+    choreo run scenes/straighten_circle.py -- path/to/walk.bvh --scale 0.01 --out line_walk
 
 `-- cmu` straightens the CMU capture in data/mocap (subject 131, trial 02, which wanders by a
 few centimetres and turns a little) instead; any other BVH file can be given with its unit scale.

@@ -8,7 +8,7 @@ B-spline displacement filter, PFIK+F) puts every heel and toe back on its plant 
     choreo run scenes/walk_to_circle.py
     choreo run scenes/walk_to_circle.py --render walk_to_circle.mp4
     choreo run scenes/walk_to_circle.py -- cmu
-    choreo run scenes/walk_to_circle.py -- path/to/walk.bvh --scale 0.01 --out /tmp/circle
+    choreo run scenes/walk_to_circle.py -- path/to/walk.bvh --scale 0.01 --out circle_walk
 
 `-- cmu` edits the CMU capture in data/mocap (subject 131, trial 02) instead; any other BVH file
 can be given with its unit scale (metres per file unit). Writes, into ./walk_to_circle/ (or
