@@ -53,7 +53,7 @@ target_link_libraries(choreo_python PRIVATE choreo::core choreo_flags)
 set_target_properties(choreo_python PROPERTIES OUTPUT_NAME _choreo
   LIBRARY_OUTPUT_DIRECTORY ${CHOREO_PYTHON_OUTPUT_DIR}/choreo
   INSTALL_RPATH "$ORIGIN/../../..")
-foreach(py __init__.py character.py motion.py)
+foreach(py __init__.py character.py motion.py sweep.py)
   configure_file(python/choreo/${py} ${CHOREO_PYTHON_OUTPUT_DIR}/choreo/${py} COPYONLY)
   install(FILES python/choreo/${py} DESTINATION ${CMAKE_INSTALL_LIBDIR}/choreo/python/choreo)
 endforeach()

@@ -23,10 +23,16 @@ from .character import Character, CharacterError
 from .motion import (Model, Motion, MotionError, filter, from_recording, ik, read_bvh,  # noqa: A004
                      two_bone_ik, walk)
 from ._choreo import Path, PathError
+from . import sweep as _sweep_module
+from .sweep import SweepError, last_report, report, run_point, sweep, sweep_param
+# the function shadows its module as `choreo.sweep`; the agreed CLI entry choreo.sweep.main(argv)
+# stays reachable through it
+sweep.main = _sweep_module.main
 
 __all__ = ["World", "Handle", "ObjectProxy", "SceneError", "Character", "CharacterError", "load", "export_bvh",
            "plugins", "Motion", "Model", "MotionError", "read_bvh", "filter", "from_recording", "ik",
-           "two_bone_ik", "walk", "Path", "PathError",
+           "two_bone_ik", "walk", "Path", "PathError", "SweepError", "sweep_param", "report",
+           "last_report", "run_point", "sweep",
            "ABI_VERSION"]
 Motion.from_recording = staticmethod(from_recording)
 __version__ = _choreo.__version__
@@ -197,14 +203,18 @@ class World:
     """A world of objects stepped at a fixed time step.
 
     dt: time step (s); gravity: m/s²; threads: worker threads for stepping simulators (results are
-    bit-identical whatever the count); seed: mixed with each object's name for its random stream;
-    ground: None removes the default ground plane (choreo.environments.ground).
+    bit-identical whatever the count); seed: mixed with each object's name for its random stream
+    (None: the sweep point's seed during a choreo.sweep, else 0); ground: None removes the
+    default ground plane (choreo.environments.ground).
     """
 
-    def __init__(self, dt=0.001, gravity=(0.0, 0.0, -9.81), threads=1, seed=0, ground=True):
+    def __init__(self, dt=0.001, gravity=(0.0, 0.0, -9.81), threads=1, seed=None, ground=True):
         file, line = _caller()
+        if seed is None:
+            seed = _sweep_module._active_seed()
         self._w = _choreo._World(float(dt), [float(g) for g in gravity], int(threads), int(seed),
                                  ground is not None and ground is not False, file, line)
+        _sweep_module._world_created(self)
 
     # ---- building ----
 
@@ -312,7 +322,10 @@ class World:
 
     def record(self, path, every=1):
         """Records every `every` steps to `path` (append-only; survives a crash). With
-        `choreo run --record F` the host's path wins for the first world."""
+        `choreo run --record F`, or a sweep with record=True, the host's path wins for the first
+        world."""
+        if _sweep_module._record_taken(self):
+            return
         self._w.record(_os.fspath(path), int(every))
 
 
