@@ -1,6 +1,6 @@
 # The host app `choreo` (DESIGN.md §6).
 add_executable(choreo_app choreo/main.cc choreo/new_plugin.cc choreo/new_plugin.h
-  choreo/commands.cc choreo/commands.h choreo/filter_command.cc choreo/render_output.cc choreo/render_output.h
+  choreo/commands.cc choreo/commands.h choreo/filter_command.cc choreo/sweep_command.cc choreo/render_output.cc choreo/render_output.h
   choreo/view_session.cc choreo/view_session.h choreo/progress.cc choreo/progress.h)
 find_package(PNG REQUIRED)
 set_target_properties(choreo_app PROPERTIES OUTPUT_NAME choreo)

@@ -44,6 +44,13 @@ const char* kUsage = R"(usage: choreo COMMAND [ARGS]
                                  run a scene script headless; --render draws it with the
                                  ray tracer, a video playing S simulated seconds per second
   check SCENE.py                 validate a scene (create its objects) without stepping
+  sweep SCENE.py --param NAME=V1,V2,... [--param ...] [--seeds N] [--repeats R]
+               [--design grid | list FILE.csv | random N] [--scheduler ADDRESS]
+               [--workers K] [--record] [--quiet] -o RESULTS/
+                                 run the scene at every point on Dask workers (a local
+                                 cluster of K processes, or the scheduler at ADDRESS); writes
+                                 RESULTS/results.csv, .pkl, plots/, failures.txt; a re-run
+                                 skips points done; exit 1 when some point failed
   view SCENE.py [--size WxH] [--screenshot F.png] [--frames N]
                                  interactive viewer (the render_gl plugin)
   filter IN.bvh --with TYPE_ID [--param k=v]... -o OUT.bvh [--scale S] [--quiet]
@@ -72,15 +79,6 @@ std::string ExeDirectory() {
 }
 
 bool Exists(const std::string& p) { return access(p.c_str(), F_OK) == 0; }
-
-// the folder holding the `choreo` Python package: the build tree's or the install tree's
-std::string PythonDirectory() {
-  const std::string exe = ExeDirectory();
-  for (const std::string& d : {exe + "/../python", exe + "/../lib/choreo/python"}) {
-    if (Exists(d + "/choreo/__init__.py")) return d;
-  }
-  return exe + "/../python";
-}
 
 bool ParseDouble(const std::string& s, double& out) {
   char* end = nullptr;
@@ -261,6 +259,15 @@ class ScriptHost final : public core::SceneHost {
 };
 
 }  // namespace
+
+// the folder holding the `choreo` Python package: the build tree's or the install tree's
+std::string PythonDirectory() {
+  const std::string exe = ExeDirectory();
+  for (const std::string& d : {exe + "/../python", exe + "/../lib/choreo/python"}) {
+    if (Exists(d + "/choreo/__init__.py")) return d;
+  }
+  return exe + "/../python";
+}
 
 int Usage(const std::string& problem) {
   if (!problem.empty()) std::cerr << "choreo: " << problem << "\n\n";

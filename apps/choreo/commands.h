@@ -17,6 +17,13 @@ int ViewCommand(const Args& args);
 /// `choreo filter IN.bvh --with TYPE_ID [--param k=v]... -o OUT.bvh [--scale S] [--quiet]`.
 int FilterCommand(const Args& args);
 
+/// `choreo sweep SCENE.py --param NAME=V1,V2,... -o RESULTS/`: runs choreo.sweep.main in the
+/// embedded interpreter. Returns its exit status (0 all ok, 1 some point failed, 2 usage).
+int SweepCommand(const Args& args);
+
+/// The folder holding the `choreo` Python package: the build tree's or the install tree's.
+std::string PythonDirectory();
+
 /// Prints the usage text to stderr and returns the usage-error exit code (2).
 int Usage(const std::string& problem = "");
 

@@ -24,6 +24,7 @@ int Dispatch(int argc, char** argv) {
   if (command == "run") return RunCommand(args, false);
   if (command == "check") return RunCommand(args, true);
   if (command == "view") return ViewCommand(args);
+  if (command == "sweep") return SweepCommand(args);
   if (command == "plugins") return PluginsCommand(args);
   if (command == "filter") return FilterCommand(args);
   if (command == "conformance") return ConformanceCommand(args);

@@ -397,7 +397,8 @@ def _plots(table, param_names, directory):
     for metric in metrics:
         for x in swept:
             others = [p for p in swept if p != x]
-            groups = ok.groupby(others, sort=True) if others and ok.groupby(others).ngroups <= 6 \
+            by = others[0] if len(others) == 1 else others
+            groups = ok.groupby(by, sort=True) if others and ok.groupby(by).ngroups <= 6 \
                 else [((), ok)]
             fig, ax = plt.subplots(figsize=(6, 4))
             for label, part in groups:
