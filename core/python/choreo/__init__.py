@@ -249,10 +249,12 @@ class World:
     def run(self, until):
         """Steps until simulated time `until` (s). `choreo run --until T` replaces the target;
         `choreo check` and `choreo view` only prepare the world."""
+        _sweep_module._before_stepping(self)
         self._w.run(float(until), True)
 
     def step(self, n=1):
         """Takes `n` steps (`choreo check` and `choreo view` only prepare the world)."""
+        _sweep_module._before_stepping(self)
         self._w.step(int(n))
 
     @property

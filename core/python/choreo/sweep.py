@@ -55,6 +55,7 @@ class _Point:
         self.declared = {}  # name -> default, in the order the scene asks
         self.metrics = {}
         self.recorded_world = None
+        self.recording = False
 
 
 _point = None
@@ -67,9 +68,16 @@ def _active_seed():
 
 
 def _world_created(world):
-    """Called by every new World: the first world of a point records to the point's file."""
+    """Called by every new World: the first world of a point is the one the point records."""
     if _point is not None and _point.record and _point.recorded_world is None:
         _point.recorded_world = world
+
+
+def _before_stepping(world):
+    """Called before World.run and World.step: the recording starts once every object is added
+    (a world refuses new objects once it records)."""
+    if _point is not None and _point.recorded_world is world and not _point.recording:
+        _point.recording = True
         world._w.record(os.fspath(_point.record), 1)
 
 
