@@ -10,6 +10,9 @@ packages=(
   libembree-dev ffmpeg
   libglfw3-dev libimgui-dev libstb-dev libgl-dev libegl-dev xvfb xauth libgl1-mesa-dri xdotool
   python3-matplotlib
+  # parameter sweeps (choreo.sweep): Dask distributed runs the points, pandas holds the table;
+  # what their Recommends add (bokeh's dashboard, scipy, ...) the sweeps never use
+  python3-dask python3-distributed python3-pandas
 )
 
 missing=()

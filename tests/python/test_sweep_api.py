@@ -169,6 +169,11 @@ class DesignTest(unittest.TestCase):
         table = choreo.sweep(SCENE, design=points, seeds=1, workers=0)
         self.assertEqual(list(table["scaled"]), [6.0, 2.0])
 
+    def test_record_needs_an_output_folder(self):
+        with self.assertRaises(choreo.SweepError) as e:
+            choreo.sweep(SCENE, params={"gain": [1.0]}, workers=0, record=True)
+        self.assertIn("give out=DIR", str(e.exception))
+
     def test_reserved_names_cannot_be_swept(self):
         with self.assertRaises(choreo.SweepError) as e:
             choreo.sweep(SCENE, params={"seed": [1, 2]}, workers=0)
@@ -236,6 +241,29 @@ class OutputTest(TempDirMixin, unittest.TestCase):
 
 
 class LocalClusterTest(TempDirMixin, unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        from distributed import Client, LocalCluster
+        # one cluster for the class, as a notebook would hold it
+        cls.cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                   dashboard_address=None, host="127.0.0.1", silence_logs=40)
+        cls.client = Client(cls.cluster)
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.client.close()
+        cls.cluster.close()
+
+    def test_an_existing_client_gives_the_table_of_the_calling_process(self):
+        serial = choreo.sweep(SCENE, params=GRID, seeds=3, workers=0)
+        remote = choreo.sweep(SCENE, params=GRID, seeds=3, client=self.client)
+        pandas.testing.assert_frame_equal(serial.drop(columns="wall_time"),
+                                          remote.drop(columns="wall_time"), check_exact=True)
+        # the points ran in the two worker processes, not here
+        self.assertEqual(len(self.client.scheduler_info()["workers"]), 2)
+        # the client is the caller's: still usable after the sweep
+        self.assertEqual(self.client.submit(sum, [1, 2], pure=False).result(), 3)
+
     def test_two_workers_give_the_table_of_the_calling_process(self):
         points = dict(GRID, mode=["calm", "boom"])
         serial = choreo.sweep(SCENE, params=points, seeds=2, workers=0)

@@ -472,6 +472,8 @@ def sweep(scene, params=None, seeds=1, design="grid", samples=None, repeats=1, w
         raise SweepError(f"sweep: scene '{scene}' does not exist")
     if int(repeats) < 1:
         raise SweepError(f"sweep: repeats = {repeats} must be ≥ 1")
+    if record and out is None:
+        raise SweepError("sweep: record=True writes DIR/recordings/; give out=DIR too")
     design_points = _design_points(params, design, samples)
     points = _expand(design_points, _seed_list(seeds), int(repeats))
     param_names = []
