@@ -235,7 +235,8 @@ class OutputTest(TempDirMixin, unittest.TestCase):
         out = os.path.join(self.tmp, "res")
         choreo.sweep(SCENE, params={"gain": [1.0, 2.0]}, seeds=1, workers=0, out=out, record=True)
         names = sorted(os.listdir(os.path.join(out, "recordings")))
-        self.assertEqual(names, ["gain=1.0_seed=0_repeat=0.chrec", "gain=2.0_seed=0_repeat=0.chrec"])
+        self.assertEqual(names, ["gain=1.0_seed=0_repeat=0.chrec",
+                                 "gain=2.0_seed=0_repeat=0.chrec"])
         data = choreo.load(os.path.join(out, "recordings", names[0]))
         self.assertEqual(len(data["time"]), 6)
 
