@@ -341,6 +341,10 @@ class CliTest(TempDirMixin, unittest.TestCase):
         r = run_choreo("sweep", SCENE, "--param", "gain=1")
         self.assertEqual(r.returncode, 2)
         self.assertIn("-o", r.stderr)
+        r = run_choreo("sweep", "--help")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("--param NAME=V1,V2,...", r.stdout)
+        self.assertIn("sweep SCENE.py --param", run_choreo("--help").stderr)
 
 
 if __name__ == "__main__":

@@ -26,6 +26,7 @@ import os
 import re
 import runpy
 import sys
+import threading
 import time
 import traceback
 
@@ -60,6 +61,9 @@ class _Point:
 
 _point = None
 _last_report = {}
+# a point owns the process (sys.argv, stdout, the seed new worlds get): a worker with several
+# threads runs its points one at a time
+_point_lock = threading.Lock()
 
 
 def _active_seed():
@@ -179,8 +183,12 @@ def last_report():
 
 def _run_point(scene, params, seed, repeat, record):
     """Runs one point; returns (row, names the scene declared). Never raises for a scene error."""
+    with _point_lock:
+        return _run_point_locked(os.fspath(scene), params, seed, repeat, record)
+
+
+def _run_point_locked(scene, params, seed, repeat, record):
     global _point
-    scene = os.fspath(scene)
     point = _Point(params, seed, repeat, record)
     saved_argv, saved_path = sys.argv, list(sys.path)
     sys.argv = [scene]
@@ -595,8 +603,8 @@ def _parser():
                    help="values of one parameter (repeat for more)")
     p.add_argument("--seeds", default="1", metavar="N", help="world seeds 0..N-1 (default 1)")
     p.add_argument("--repeats", default="1", metavar="R", help="repetitions of each point")
-    p.add_argument("--design", nargs="+", default=["grid"],
-                   metavar="grid | list FILE.csv | random N", help="how points are chosen")
+    p.add_argument("--design", nargs="+", default=["grid"], metavar="DESIGN",
+                   help="how points are chosen: grid (default), list FILE.csv or random N")
     p.add_argument("--scheduler", metavar="ADDRESS", help="a running Dask scheduler")
     p.add_argument("--workers", default="2", metavar="K",
                    help="local worker processes without --scheduler (0: run in this process)")
@@ -621,7 +629,10 @@ def main(argv=None):
     0 every point ok, 1 some failed (the table says which), 2 usage."""
     argv = sys.argv[1:] if argv is None else list(argv)
     try:
-        args = _parser().parse_args(argv)
+        try:
+            args = _parser().parse_args(argv)
+        except SystemExit as e:  # --help
+            return e.code or 0
         params = {}
         for item in args.param:
             name, sep, values = item.partition("=")
