@@ -144,6 +144,13 @@ class DesignTest(unittest.TestCase):
         self.assertEqual(list(table["scaled"]), [g * lv for g, lv in zip(table.gain, table.level)])
         self.assertTrue((table["status"] == "ok").all())
 
+    def test_values_may_be_an_array_or_one_value(self):
+        import numpy
+        table = choreo.sweep(SCENE, params={"gain": numpy.array([1.5, 2.5]), "level": 2},
+                             workers=0)
+        self.assertEqual(list(table["scaled"]), [3.0, 5.0])
+        self.assertIsInstance(table["gain"].tolist()[0], float)
+
     def test_seed_list_and_repeats(self):
         table = choreo.sweep(SCENE, params={"gain": [1.0]}, seeds=[4, 9], repeats=2, workers=0)
         self.assertEqual(list(table["seed"]), [4, 9, 4, 9])

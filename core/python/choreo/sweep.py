@@ -253,10 +253,16 @@ def _python(value):
     return value.item() if hasattr(value, "item") and not isinstance(value, (str, bytes)) else value
 
 
+def _values(v):
+    """A parameter's values: a list, tuple, range or array as its items, anything else as one."""
+    if isinstance(v, (str, bytes)) or not hasattr(v, "__iter__"):
+        return [v]
+    return list(v)
+
+
 def _design_points(params, design, samples):
     """The design's points as a list of dicts (names in the order given)."""
-    params = {k: list(v) if isinstance(v, (list, tuple, range)) else [v]
-              for k, v in (params or {}).items()}
+    params = {k: [_python(x) for x in _values(v)] for k, v in (params or {}).items()}
     for name, values in params.items():
         if name in _RESERVED:
             raise SweepError(f"sweep: '{name}' is reserved; sweep seeds with seeds= and "
