@@ -254,7 +254,7 @@ class LocalClusterTest(TempDirMixin, unittest.TestCase):
         from distributed import Client, LocalCluster
         # one cluster for the class, as a notebook would hold it
         cls.cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
-                                   dashboard_address=None, host="127.0.0.1", silence_logs=40)
+                                   dashboard_address=":0", host="127.0.0.1", silence_logs=40)
         cls.client = Client(cls.cluster)
 
     @classmethod

@@ -357,12 +357,14 @@ def _point_name(params, seed, repeat):
 
 
 class _Output:
-    """The files of out=DIR, rewritten as results arrive (plots at most every few seconds)."""
+    """The files of out=DIR, rewritten as results arrive: the table at most twice a second and
+    the plots every 5 s (rewriting them per point would cost more than a small point), and
+    everything at the end."""
 
     def __init__(self, directory, param_names):
         self.dir = directory
         self.param_names = param_names
-        self.last_plot = 0.0
+        self.last_write = self.last_plot = -math.inf
         os.makedirs(directory, exist_ok=True)
 
     @property
@@ -387,7 +389,11 @@ class _Output:
             done[_point_key(params, row[_SEED], row[_REPEAT])] = row
         return done
 
+    def due(self):
+        return time.monotonic() - self.last_write >= 0.5
+
     def write(self, table, final=False):
+        self.last_write = time.monotonic()
         tmp = self.csv + ".tmp"
         table.to_csv(tmp, index=False)
         os.replace(tmp, self.csv)
@@ -398,9 +404,8 @@ class _Output:
                 params = ", ".join(f"{k} = {row[k]!r}" for k in self.param_names)
                 f.write(f"point {params}, seed = {row[_SEED]}, repeat = {row[_REPEAT]}\n")
                 f.write(str(row["error"]).rstrip() + "\n\n")
-        now = time.monotonic()
-        if final or now - self.last_plot > 5.0:
-            self.last_plot = now
+        if final or self.last_write - self.last_plot >= 5.0:
+            self.last_plot = self.last_write
             _plots(table, self.param_names, os.path.join(self.dir, "plots"))
 
 
@@ -519,15 +524,13 @@ def sweep(scene, params=None, seeds=1, design="grid", samples=None, repeats=1, w
         rows[i] = row
         counts["ok" if row["status"] == "ok" else "failed"] += 1
         bar.show(counts["ok"], counts["failed"], counts["ok"] + counts["failed"])
-        if output:
+        if output and output.due():
             output.write(_table([r for r in rows if r is not None], param_names))
 
-    if not todo:
-        pass
-    elif workers == 0 and client is None:
+    if todo and workers == 0 and client is None:
         for i, p, s, r, rec in todo:
             arrived(i, *_task(scene, p, s, r, rec))
-    else:
+    elif todo:
         _run_on_dask(scene, todo, points, arrived, workers, client)
     bar.show(counts["ok"], counts["failed"], len(todo), finished=True)
     table = _table(rows, param_names)
@@ -548,8 +551,9 @@ def _run_on_dask(scene, todo, points, arrived, workers, client):
         path = os.environ.get("PYTHONPATH", "")
         if package_dir not in path.split(os.pathsep):
             os.environ["PYTHONPATH"] = package_dir + (os.pathsep + path if path else "")
+        # the scheduler's HTTP server on a free port: a fixed 8787 clashes with other clusters
         cluster = LocalCluster(n_workers=int(workers), threads_per_worker=1, processes=True,
-                               dashboard_address=None, host="127.0.0.1", silence_logs=40)
+                               dashboard_address=":0", host="127.0.0.1", silence_logs=40)
         own = client = Client(cluster)
     try:
         scene_id = hashlib.sha1(scene.encode()).hexdigest()[:12]
