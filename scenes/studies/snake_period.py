@@ -38,7 +38,8 @@ if obstacles > 0:
 world.add("choreo.spring_mesh.muscle_wave", name="wave", target=snake, period=period,
           amplitude=amplitude)
 
-# sample the centre of mass 20 times a cycle (at least once for a fraction of one): the path length and the contacts come from these
+# sample the centre of mass 20 times a cycle (at least once for a fraction of one): the path
+# length and the contacts come from these samples
 start = last = world.get(snake).center_of_mass()
 path = 0.0
 touching = 0

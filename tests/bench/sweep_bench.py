@@ -125,7 +125,8 @@ def main(argv):
     pool_rate = statistics.median(n / t for t in times["Pool(2) run_point"])
     print(f"{n} points ({', '.join(f'{k} {v}' for k, v in THROUGHPUT.items())}), "
           f"{args.repetitions} repetitions, {os.cpu_count()} cores")
-    print(f"{'variant':20s} {'points/s median (min-max)':28s} {'vs serial':>9s} {'vs Pool(2)':>10s}")
+    print(f"{'variant':20s} {'points/s median (min-max)':28s} {'vs serial':>9s}"
+          f" {'vs Pool(2)':>10s}")
     serial_rate = statistics.median(n / t for t in times["serial run_point"])
     rows = []
     for name, t in times.items():
