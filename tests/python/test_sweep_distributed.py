@@ -57,11 +57,30 @@ def csv_rows(path):
         return 0
 
 
+_serial = []
+
+
+def serial_reference():
+    """The 12 points run one by one in this process (workers=0), computed once."""
+    if not _serial:
+        _serial.append(choreo.sweep(SCENE, params=PARAMS, workers=0, progress=False))
+    return _serial[0]
+
+
+class SerialReferenceTest(unittest.TestCase):
+    def test_the_reference_is_a_moving_snake_that_differs_between_points(self):
+        serial = serial_reference()
+        self.assertEqual(list(serial["status"]), ["ok"] * len(PERIODS), serial["error"])
+        self.assertEqual(list(serial["period"]), PERIODS)
+        self.assertTrue((serial["path_speed"] > 0.0).all(), serial)
+        self.assertEqual(len(set(serial["path_speed"])), len(PERIODS), serial)
+
+
 @unittest.skipIf(DASK is None, "the dask CLI (python3-distributed) is not installed")
 class DistributedSweepTest(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
-        cls.serial = choreo.sweep(SCENE, params=PARAMS, workers=0, progress=False)
+        cls.serial = serial_reference()
 
     def setUp(self):
         self.tmp = tempfile.mkdtemp(prefix="choreo_sweep_test_")
@@ -110,13 +129,6 @@ class DistributedSweepTest(unittest.TestCase):
         self.assertEqual(list(frame["status"]), ["ok"] * len(PERIODS),
                          "\n".join(map(str, frame["error"])))
         self.assertEqual(bits(frame), bits(self.serial))
-
-    def test_serial_reference_is_a_real_snake(self):
-        # the reference the other tests compare against moves, and differs from point to point
-        self.assertEqual(list(self.serial["status"]), ["ok"] * len(PERIODS))
-        self.assertEqual(list(self.serial["period"]), PERIODS)
-        self.assertTrue((self.serial["path_speed"] > 0.0).all(), self.serial)
-        self.assertEqual(len(set(self.serial["path_speed"])), len(PERIODS), self.serial)
 
     def test_two_workers_match_the_serial_run_to_the_bit(self):
         frame = choreo.sweep(SCENE, params=PARAMS, client=self.client, progress=False)
