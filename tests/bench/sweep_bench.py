@@ -6,7 +6,7 @@ Off by default like every benchmark (not a ctest case). Two measurements, each r
 interleaved so drifts of the shared machine hit every variant alike; medians with min and max:
 
 1. Throughput (points per second of wall time) on the same points (scenes/studies/snake_period.py,
-   open ground and the obstacle field, a cycle each): run serially in this process (run_point one
+   open ground and the obstacle field, four cycles each): run serially in this process (run_point one
    after the other), as a sweep with workers=0, with 1 and 2 LocalCluster workers, and in a plain
    two-process compute loop (multiprocessing Pool(2) mapping run_point over the points, chunks of
    one). Aim: 2 workers >= 0.95 of the Pool(2) loop. Each variant's cluster or pool is started
@@ -30,20 +30,23 @@ import choreo
 HERE = os.path.dirname(os.path.abspath(__file__))
 SCENE = os.path.join(HERE, "..", "..", "scenes", "studies", "snake_period.py")
 METRICS = ["speed", "path_speed", "contact_fraction", "lateral_drift"]
-THROUGHPUT = dict(period=[10.0, 14.0, 18.0, 22.0, 26.0, 30.0], amplitude=[0.4], cycles=[1],
+THROUGHPUT = dict(period=[10.0, 14.0, 18.0, 22.0, 26.0, 30.0], amplitude=[0.4], cycles=[4.0],
                   obstacles=[0, 60])
+SEEDS = 2  # two field placements: 24 points, so the tail of the sweep is a small share of it
 TINY = dict(period=[20.0], amplitude=[0.4], cycles=[0.1], obstacles=[0])
 
 
-def grid_points(params):
+def grid_points(params, seeds):
+    """The sweep's points in its order (the design's, seeds innermost) as (params, seed)."""
     points = [{}]
     for name, values in params.items():
         points = [dict(p, **{name: v}) for p in points for v in values]
-    return points
+    return [(p, s) for p in points for s in range(seeds)]
 
 
-def point_run(params):
-    return choreo.run_point(SCENE, params)
+def point_run(point):
+    params, seed = point
+    return choreo.run_point(SCENE, params, seed=seed)
 
 
 def metrics_of(rows):
@@ -69,9 +72,9 @@ def main(argv):
 
     from dask.distributed import Client, LocalCluster
 
-    points = grid_points(THROUGHPUT)
+    points = grid_points(THROUGHPUT, SEEDS)
     clusters = {k: LocalCluster(n_workers=k, threads_per_worker=1, processes=True,
-                                dashboard_address=None) for k in (1, 2)}
+                                dashboard_address=":0") for k in (1, 2)}
     clients = {k: Client(c) for k, c in clusters.items()}
     pool = multiprocessing.get_context("forkserver").Pool(2)
     try:
@@ -81,7 +84,7 @@ def main(argv):
         pool.map(point_run, [points[0]] * 2, chunksize=1)
 
         def sweep(**kw):
-            frame = choreo.sweep(SCENE, params=THROUGHPUT, progress=False, **kw)
+            frame = choreo.sweep(SCENE, params=THROUGHPUT, seeds=SEEDS, progress=False, **kw)
             assert (frame["status"] == "ok").all(), frame["error"]
             return frame.to_dict("records")
 
@@ -91,6 +94,9 @@ def main(argv):
             "sweep 1 worker": lambda: sweep(client=clients[1]),
             "sweep 2 workers": lambda: sweep(client=clients[2]),
             "Pool(2) run_point": lambda: pool.map(point_run, points, chunksize=1),
+            # Dask alone, without the sweep's table: where a gap to Pool(2) comes from
+            "client.map 2 workers": lambda: clients[2].gather(
+                clients[2].map(point_run, points, pure=False)),
         }
         reference = None
         times = {name: [] for name in variants}
@@ -123,7 +129,8 @@ def main(argv):
 
     n = len(points)
     pool_rate = statistics.median(n / t for t in times["Pool(2) run_point"])
-    print(f"{n} points ({', '.join(f'{k} {v}' for k, v in THROUGHPUT.items())}), "
+    print(f"{n} points ({', '.join(f'{k} {v}' for k, v in THROUGHPUT.items())}, "
+          f"seeds 0-{SEEDS - 1}), "
           f"{args.repetitions} repetitions, {os.cpu_count()} cores")
     print(f"{'variant':20s} {'points/s median (min-max)':28s} {'vs serial':>9s}"
           f" {'vs Pool(2)':>10s}")

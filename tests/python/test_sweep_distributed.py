@@ -175,6 +175,9 @@ class DistributedSweepTest(unittest.TestCase):
         results = os.path.join(out, "results.csv")
         wait_for(lambda: csv_rows(results) >= 2 or first.poll() is not None, 60,
                  "two results of the first run")
+        if first.poll() is not None:
+            self.fail(f"the first run ended (exit {first.returncode}) with "
+                      f"{csv_rows(results)} results:\n{first.communicate()[0]}")
         first.send_signal(signal.SIGINT)
         first_output = first.communicate(timeout=60)[0]
         self.assertNotEqual(first.returncode, 0, "the first run finished before the interrupt:\n"
