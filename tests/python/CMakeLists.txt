@@ -8,7 +8,7 @@ set(env
   "PYTHONDONTWRITEBYTECODE=1")
 # run_suite.py exits 77 (Skipped) when every test of a suite skipped itself in this build
 foreach(suite scene_api cli bad_input render snake viewer characters params playback motion
-    antagonistic antagonistic_scenes balance path_warper path_editor sweep_api)
+    antagonistic antagonistic_scenes balance path_warper path_editor sweep_api sweep_distributed)
   add_test(NAME python.${suite}
     COMMAND ${Python3_EXECUTABLE} run_suite.py test_${suite}
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})

@@ -282,7 +282,7 @@ def _design_points(params, design, samples):
         path = os.fspath(design)
         if not os.path.isfile(path):
             raise SweepError(f"sweep: design {path!r} is neither 'grid', 'random' nor a CSV file")
-        design = pandas.read_csv(path)
+        design = pandas.read_csv(path, float_precision="round_trip")  # 0.3 as Python reads it
     if not isinstance(design, pandas.DataFrame):
         raise SweepError(f"sweep: design must be 'grid', 'random', a DataFrame or a CSV path, "
                          f"not {type(design).__name__}")
@@ -360,7 +360,10 @@ class _Output:
         if not os.path.isfile(self.csv):
             return {}
         import pandas
-        table = pandas.read_csv(self.csv, keep_default_na=False, na_values=[""])
+        # round_trip: pandas' default float parser can miss the last bit of what to_csv wrote,
+        # and a resumed row must equal the run it came from (and match its point's key)
+        table = pandas.read_csv(self.csv, keep_default_na=False, na_values=[""],
+                                float_precision="round_trip")
         done = {}
         for row in table.to_dict("records"):
             if row.get("status") != "ok":
