@@ -158,6 +158,8 @@ class DistributedSweepTest(unittest.TestCase):
         if "error" in result:
             raise result["error"]
         self.assertLess(killed_at, len(PERIODS), "the sweep finished before the kill")
+        print(f"worker killed after {killed_at} of {len(PERIODS)} results; "
+              f"{len(self.runs())} runs in all")
         self.assert_equals_serial(result["frame"])
         # the table on disk holds every point exactly once too
         on_disk = pd.read_pickle(os.path.join(out, "results.pkl"))
@@ -194,6 +196,8 @@ class DistributedSweepTest(unittest.TestCase):
                                 stdin=subprocess.DEVNULL)
         self.assertEqual(second.returncode, 0, second.stdout + second.stderr)
         executed = self.runs()[before:]
+        print(f"interrupted after {finished} of {len(PERIODS)} points; the second run ran "
+              f"{len(executed)}")
         self.assertEqual(len(executed), len(PERIODS) - finished, "\n".join(executed))
         finished_periods = set(done.loc[done["status"] == "ok", "period"])
         rerun = {float(line.split("period=")[1]) for line in executed}
