@@ -5,13 +5,16 @@
 Off by default like every benchmark (not a ctest case). Two measurements, each repeated and
 interleaved so drifts of the shared machine hit every variant alike; medians with min and max:
 
-1. Throughput (points per second of wall time) on the same points (scenes/studies/snake_period.py,
-   open ground and the obstacle field, four cycles each): run serially in this process (run_point one
-   after the other), as a sweep with workers=0, with 1 and 2 LocalCluster workers, and in a plain
-   two-process compute loop (multiprocessing Pool(2) mapping run_point over the points, chunks of
-   one). Aim: 2 workers >= 0.95 of the Pool(2) loop. Each variant's cluster or pool is started
-   before its clock starts and one warm-up point has loaded the plugins in every process, so the
-   figure is the sweep's steady state, as in a long sweep.
+1. Throughput (points per second of wall time) on the same 24 points
+   (scenes/studies/snake_period.py, open ground and the obstacle field, two seeds, four cycles
+   each): run serially in this process (run_point one after the other), as a sweep with
+   workers=0, with 1 and 2 LocalCluster workers (client=), in a plain two-process compute loop
+   (multiprocessing Pool(2) mapping run_point over the points, chunks of one), and as a bare
+   client.map of run_point on the 2-worker cluster (Dask without the sweep's driver, to tell
+   where a gap to Pool(2) comes from). Aim: 2 workers >= 0.95 of the Pool(2) loop. Each cluster
+   or pool is started before the clocks start and a warm-up point has loaded the plugins in
+   every process, so the figure is a long sweep's steady state (a sweep with workers=K and no
+   client also starts its cluster, a few seconds).
 2. Overhead per point on warm workers: N identical tiny points (a tenth of a cycle) through a
    1-worker sweep; the wall time per point minus the median of run_point's own wall_time for
    those points is what the machinery adds (scheduling, transfer, the table). Aim: <= 20 ms.
@@ -131,7 +134,8 @@ def main(argv):
     pool_rate = statistics.median(n / t for t in times["Pool(2) run_point"])
     print(f"{n} points ({', '.join(f'{k} {v}' for k, v in THROUGHPUT.items())}, "
           f"seeds 0-{SEEDS - 1}), "
-          f"{args.repetitions} repetitions, {os.cpu_count()} cores")
+          f"{args.repetitions} repetitions, {os.cpu_count()} cores, load average "
+          f"{os.getloadavg()[0]:.2f} at the end")
     print(f"{'variant':20s} {'points/s median (min-max)':28s} {'vs serial':>9s}"
           f" {'vs Pool(2)':>10s}")
     serial_rate = statistics.median(n / t for t in times["serial run_point"])
