@@ -144,6 +144,13 @@ class DesignTest(unittest.TestCase):
         self.assertEqual(list(table["scaled"]), [g * lv for g, lv in zip(table.gain, table.level)])
         self.assertTrue((table["status"] == "ok").all())
 
+    def test_values_may_be_an_array_or_one_value(self):
+        import numpy
+        table = choreo.sweep(SCENE, params={"gain": numpy.array([1.5, 2.5]), "level": 2},
+                             workers=0)
+        self.assertEqual(list(table["scaled"]), [3.0, 5.0])
+        self.assertIsInstance(table["gain"].tolist()[0], float)
+
     def test_seed_list_and_repeats(self):
         table = choreo.sweep(SCENE, params={"gain": [1.0]}, seeds=[4, 9], repeats=2, workers=0)
         self.assertEqual(list(table["seed"]), [4, 9, 4, 9])
@@ -235,7 +242,8 @@ class OutputTest(TempDirMixin, unittest.TestCase):
         out = os.path.join(self.tmp, "res")
         choreo.sweep(SCENE, params={"gain": [1.0, 2.0]}, seeds=1, workers=0, out=out, record=True)
         names = sorted(os.listdir(os.path.join(out, "recordings")))
-        self.assertEqual(names, ["gain=1.0_seed=0_repeat=0.chrec", "gain=2.0_seed=0_repeat=0.chrec"])
+        self.assertEqual(names, ["gain=1.0_seed=0_repeat=0.chrec",
+                                 "gain=2.0_seed=0_repeat=0.chrec"])
         data = choreo.load(os.path.join(out, "recordings", names[0]))
         self.assertEqual(len(data["time"]), 6)
 
@@ -246,7 +254,7 @@ class LocalClusterTest(TempDirMixin, unittest.TestCase):
         from distributed import Client, LocalCluster
         # one cluster for the class, as a notebook would hold it
         cls.cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
-                                   dashboard_address=None, host="127.0.0.1", silence_logs=40)
+                                   dashboard_address=":0", host="127.0.0.1", silence_logs=40)
         cls.client = Client(cls.cluster)
 
     @classmethod
@@ -340,6 +348,10 @@ class CliTest(TempDirMixin, unittest.TestCase):
         r = run_choreo("sweep", SCENE, "--param", "gain=1")
         self.assertEqual(r.returncode, 2)
         self.assertIn("-o", r.stderr)
+        r = run_choreo("sweep", "--help")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("--param NAME=V1,V2,...", r.stdout)
+        self.assertIn("sweep SCENE.py --param", run_choreo("--help").stderr)
 
 
 if __name__ == "__main__":

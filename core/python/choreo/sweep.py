@@ -26,6 +26,7 @@ import os
 import re
 import runpy
 import sys
+import threading
 import time
 import traceback
 
@@ -60,6 +61,9 @@ class _Point:
 
 _point = None
 _last_report = {}
+# a point owns the process (sys.argv, stdout, the seed new worlds get): a worker with several
+# threads runs its points one at a time
+_point_lock = threading.Lock()
 
 
 def _active_seed():
@@ -179,8 +183,12 @@ def last_report():
 
 def _run_point(scene, params, seed, repeat, record):
     """Runs one point; returns (row, names the scene declared). Never raises for a scene error."""
+    with _point_lock:
+        return _run_point_locked(os.fspath(scene), params, seed, repeat, record)
+
+
+def _run_point_locked(scene, params, seed, repeat, record):
     global _point
-    scene = os.fspath(scene)
     point = _Point(params, seed, repeat, record)
     saved_argv, saved_path = sys.argv, list(sys.path)
     sys.argv = [scene]
@@ -245,10 +253,16 @@ def _python(value):
     return value.item() if hasattr(value, "item") and not isinstance(value, (str, bytes)) else value
 
 
+def _values(v):
+    """A parameter's values: a list, tuple, range or array as its items, anything else as one."""
+    if isinstance(v, (str, bytes)) or not hasattr(v, "__iter__"):
+        return [v]
+    return list(v)
+
+
 def _design_points(params, design, samples):
     """The design's points as a list of dicts (names in the order given)."""
-    params = {k: list(v) if isinstance(v, (list, tuple, range)) else [v]
-              for k, v in (params or {}).items()}
+    params = {k: [_python(x) for x in _values(v)] for k, v in (params or {}).items()}
     for name, values in params.items():
         if name in _RESERVED:
             raise SweepError(f"sweep: '{name}' is reserved; sweep seeds with seeds= and "
@@ -343,12 +357,14 @@ def _point_name(params, seed, repeat):
 
 
 class _Output:
-    """The files of out=DIR, rewritten as results arrive (plots at most every few seconds)."""
+    """The files of out=DIR, rewritten as results arrive: the table at most twice a second and
+    the plots every 5 s (rewriting them per point would cost more than a small point), and
+    everything at the end."""
 
     def __init__(self, directory, param_names):
         self.dir = directory
         self.param_names = param_names
-        self.last_plot = 0.0
+        self.last_write = self.last_plot = -math.inf
         os.makedirs(directory, exist_ok=True)
 
     @property
@@ -376,7 +392,11 @@ class _Output:
             done[_point_key(params, row[_SEED], row[_REPEAT])] = row
         return done
 
+    def due(self):
+        return time.monotonic() - self.last_write >= 0.5
+
     def write(self, table, final=False):
+        self.last_write = time.monotonic()
         tmp = self.csv + ".tmp"
         table.to_csv(tmp, index=False)
         os.replace(tmp, self.csv)
@@ -387,9 +407,8 @@ class _Output:
                 params = ", ".join(f"{k} = {row[k]!r}" for k in self.param_names)
                 f.write(f"point {params}, seed = {row[_SEED]}, repeat = {row[_REPEAT]}\n")
                 f.write(str(row["error"]).rstrip() + "\n\n")
-        now = time.monotonic()
-        if final or now - self.last_plot > 5.0:
-            self.last_plot = now
+        if final or self.last_write - self.last_plot >= 5.0:
+            self.last_plot = self.last_write
             _plots(table, self.param_names, os.path.join(self.dir, "plots"))
 
 
@@ -508,15 +527,13 @@ def sweep(scene, params=None, seeds=1, design="grid", samples=None, repeats=1, w
         rows[i] = row
         counts["ok" if row["status"] == "ok" else "failed"] += 1
         bar.show(counts["ok"], counts["failed"], counts["ok"] + counts["failed"])
-        if output:
+        if output and output.due():
             output.write(_table([r for r in rows if r is not None], param_names))
 
-    if not todo:
-        pass
-    elif workers == 0 and client is None:
+    if todo and workers == 0 and client is None:
         for i, p, s, r, rec in todo:
             arrived(i, *_task(scene, p, s, r, rec))
-    else:
+    elif todo:
         _run_on_dask(scene, todo, points, arrived, workers, client)
     bar.show(counts["ok"], counts["failed"], len(todo), finished=True)
     table = _table(rows, param_names)
@@ -537,8 +554,9 @@ def _run_on_dask(scene, todo, points, arrived, workers, client):
         path = os.environ.get("PYTHONPATH", "")
         if package_dir not in path.split(os.pathsep):
             os.environ["PYTHONPATH"] = package_dir + (os.pathsep + path if path else "")
+        # the scheduler's HTTP server on a free port: a fixed 8787 clashes with other clusters
         cluster = LocalCluster(n_workers=int(workers), threads_per_worker=1, processes=True,
-                               dashboard_address=None, host="127.0.0.1", silence_logs=40)
+                               dashboard_address=":0", host="127.0.0.1", silence_logs=40)
         own = client = Client(cluster)
     try:
         scene_id = hashlib.sha1(scene.encode()).hexdigest()[:12]
@@ -598,8 +616,8 @@ def _parser():
                    help="values of one parameter (repeat for more)")
     p.add_argument("--seeds", default="1", metavar="N", help="world seeds 0..N-1 (default 1)")
     p.add_argument("--repeats", default="1", metavar="R", help="repetitions of each point")
-    p.add_argument("--design", nargs="+", default=["grid"],
-                   metavar="grid | list FILE.csv | random N", help="how points are chosen")
+    p.add_argument("--design", nargs="+", default=["grid"], metavar="DESIGN",
+                   help="how points are chosen: grid (default), list FILE.csv or random N")
     p.add_argument("--scheduler", metavar="ADDRESS", help="a running Dask scheduler")
     p.add_argument("--workers", default="2", metavar="K",
                    help="local worker processes without --scheduler (0: run in this process)")
@@ -624,7 +642,10 @@ def main(argv=None):
     0 every point ok, 1 some failed (the table says which), 2 usage."""
     argv = sys.argv[1:] if argv is None else list(argv)
     try:
-        args = _parser().parse_args(argv)
+        try:
+            args = _parser().parse_args(argv)
+        except SystemExit as e:  # --help
+            return e.code or 0
         params = {}
         for item in args.param:
             name, sep, values = item.partition("=")
