@@ -560,17 +560,13 @@ def _run_on_dask(scene, todo, points, arrived, workers, client):
         own = client = Client(cluster)
     try:
         scene_id = hashlib.sha1(scene.encode()).hexdigest()[:12]
-        keys = ["choreo-point-" + hashlib.sha1(
-            (scene_id + _point_key(p, s, r) + str(rec)).encode()).hexdigest()
-            for i, p, s, r, rec in todo]
-        # one map call and results pushed with their futures: a submit per point made Dask read
-        # the caller's source each time, and a result() per point a round trip (2.5 ms a point)
-        columns = list(zip(*todo))
-        futures = dict(zip(client.map(_task, [scene] * len(todo), *columns[1:], key=keys,
-                                      pure=False), columns[0]))
+        futures = {}
+        for i, p, s, r, rec in todo:
+            key = "choreo-point-" + hashlib.sha1(
+                (scene_id + _point_key(p, s, r) + str(rec)).encode()).hexdigest()
+            futures[client.submit(_task, scene, p, s, r, rec, key=key, pure=False)] = i
         try:
-            for future, result in as_completed(list(futures), with_results=True,
-                                               raise_errors=False):
+            for future in as_completed(list(futures)):
                 i = futures[future]
                 if future.status == "error":
                     p, s, r = points[i]
@@ -580,7 +576,7 @@ def _run_on_dask(scene, todo, points, arrived, workers, client):
                                error=f"the point's worker was lost (Dask gave up on it): {error}")
                     arrived(i, row, list(p))
                 else:
-                    arrived(i, *result)
+                    arrived(i, *future.result())
         finally:
             client.cancel(list(futures))
     finally:
