@@ -272,6 +272,13 @@ class LocalClusterTest(TempDirMixin, unittest.TestCase):
         # the client is the caller's: still usable after the sweep
         self.assertEqual(self.client.submit(sum, [1, 2], pure=False).result(), 3)
 
+    def test_a_point_listed_twice_fills_both_rows(self):
+        # one key, one task: both rows of the design get its result
+        points = pandas.DataFrame({"gain": [3.0, 0.5, 3.0], "level": [2, 4, 2]})
+        table = choreo.sweep(SCENE, design=points, seeds=1, client=self.client)
+        self.assertEqual(list(table["scaled"]), [6.0, 2.0, 6.0])
+        self.assertEqual(list(table["status"]), ["ok"] * 3)
+
     def test_two_workers_give_the_table_of_the_calling_process(self):
         points = dict(GRID, mode=["calm", "boom"])
         serial = choreo.sweep(SCENE, params=points, seeds=2, workers=0)

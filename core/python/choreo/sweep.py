@@ -560,23 +560,25 @@ def _run_on_dask(scene, todo, points, arrived, workers, client):
         own = client = Client(cluster)
     try:
         scene_id = hashlib.sha1(scene.encode()).hexdigest()[:12]
+        # a design that lists one point twice gives one task (one key) that fills both rows
         futures = {}
         for i, p, s, r, rec in todo:
             key = "choreo-point-" + hashlib.sha1(
                 (scene_id + _point_key(p, s, r) + str(rec)).encode()).hexdigest()
-            futures[client.submit(_task, scene, p, s, r, rec, key=key, pure=False)] = i
+            future = client.submit(_task, scene, p, s, r, rec, key=key, pure=False)
+            futures.setdefault(future, []).append(i)
         try:
             for future in as_completed(list(futures)):
-                i = futures[future]
-                if future.status == "error":
-                    p, s, r = points[i]
-                    error = "".join(traceback.format_exception_only(
-                        type(future.exception()), future.exception()))
-                    row = dict(p, seed=s, repeat=r, wall_time=float("nan"), status="failed",
-                               error=f"the point's worker was lost (Dask gave up on it): {error}")
-                    arrived(i, row, list(p))
-                else:
-                    arrived(i, *future.result())
+                for i in futures[future]:
+                    if future.status == "error":
+                        p, s, r = points[i]
+                        error = "".join(traceback.format_exception_only(
+                            type(future.exception()), future.exception()))
+                        row = dict(p, seed=s, repeat=r, wall_time=float("nan"), status="failed",
+                                   error=f"the point's worker was lost (Dask gave up on it): {error}")
+                        arrived(i, row, list(p))
+                    else:
+                        arrived(i, *future.result())
         finally:
             client.cancel(list(futures))
     finally:
