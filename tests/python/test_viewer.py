@@ -234,6 +234,16 @@ class ViewerTest(TempDirMixin, unittest.TestCase):
         self.assertEqual(r.returncode, 0, r.stderr)
         return r.stdout
 
+    def screenshot_and_close(self, shot):
+        """S writes the screenshot to `shot`; Escape then closes the window cleanly."""
+        self.key("s")
+        deadline = time.monotonic() + WAIT
+        while not os.path.exists(shot) and time.monotonic() < deadline and self.proc.poll() is None:
+            time.sleep(0.05)
+        self.key("Escape")
+        self.assertEqual(self.proc.wait(timeout=WAIT), 0, self.diagnostics())
+        self.assertIn("wrote " + shot, self.stderr_text())
+
     def key(self, name):
         # the window's title starts with "choreo view"; --sync waits until it is mapped
         self.xdotool("search", "--sync", "--name", "^choreo view", "key", name)
@@ -295,14 +305,7 @@ class ViewerTest(TempDirMixin, unittest.TestCase):
         self.assertEqual(last["time"], first["time"])
         self.assertEqual(int(last["count"]), held + 2, "scrubbing must keep the timeline")
 
-        # S writes the screenshot; Escape closes the window cleanly
-        self.key("s")
-        deadline = time.monotonic() + WAIT
-        while not os.path.exists(shot) and time.monotonic() < deadline and self.proc.poll() is None:
-            time.sleep(0.05)
-        self.key("Escape")
-        self.assertEqual(self.proc.wait(timeout=WAIT), 0, self.diagnostics())
-        self.assertIn("wrote " + shot, self.stderr_text())
+        self.screenshot_and_close(shot)
         self.assertLess(int(parse_log(self.log)[-1]["frame"]), 5000, "Escape did not close it")
 
         # the screenshot shows a scene, not a blank or single-colour window
@@ -558,13 +561,7 @@ class ViewerTest(TempDirMixin, unittest.TestCase):
         self.assertEqual({x["playing"] for x in log}, {"1"})
 
         # the screenshot shows the scene and, on the right, the objects panel over it
-        self.key("s")
-        deadline = time.monotonic() + WAIT
-        while not os.path.exists(shot) and time.monotonic() < deadline and self.proc.poll() is None:
-            time.sleep(0.05)
-        self.key("Escape")
-        self.assertEqual(self.proc.wait(timeout=WAIT), 0, self.diagnostics())
-        self.assertIn("wrote " + shot, self.stderr_text())
+        self.screenshot_and_close(shot)
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", ResourceWarning)
             image = read_png(shot)[..., :3].astype(np.float64)
